@@ -1,0 +1,1 @@
+"""The paper's algorithms as a reference implementation (see registry)."""

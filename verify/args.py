@@ -1,0 +1,37 @@
+"""Argument helpers shared by the commands."""
+
+from __future__ import annotations
+
+import argparse
+
+from model.errors import InputError
+from model.geometry import parse_numbers, ring_from_numbers, segment_from_numbers
+
+
+def positive_int(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {v}")
+    return v
+
+
+def add_start_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("positions", nargs="+", help="robot positions, comma separated: ticks with --ticks, else fractions of a turn (0,1/4,13/25)")
+    p.add_argument("--ticks", type=positive_int, help="ticks of the circle (or length of the segment); positions are then ticks")
+    p.add_argument("--segment", action="store_true", help="the robots are on the segment [0, ticks] instead of a circle")
+
+
+def start_from_args(args):
+    """The Ring or Segment the positional arguments describe (InputError if bad)."""
+    values = parse_numbers(args.positions)
+    if args.segment:
+        return segment_from_numbers(values, args.ticks)
+    return ring_from_numbers(values, args.ticks)
+
+
+def require(cond: bool, message: str) -> None:
+    if not cond:
+        raise InputError(message)
