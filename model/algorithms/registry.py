@@ -7,7 +7,7 @@ report can never confuse a planted bug with the paper.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Mapping
 
@@ -30,17 +30,22 @@ ALGORITHMS: Mapping[str, tuple[str | None, str]] = MappingProxyType({
 @dataclass(frozen=True)
 class Algorithm:
     name: str
-    options: Mapping[str, str] = field(default_factory=dict)
+    option_items: tuple[tuple[str, str], ...] = ()
+
+    @property
+    def options(self) -> dict[str, str]:
+        """Every option in force (a fresh dict: the Algorithm itself stays immutable)."""
+        return dict(self.option_items)
 
     @property
     def variant(self) -> str | None:
         return ALGORITHMS[self.name][0]
 
     def decide_circle(self, v: CircleView) -> Decision | None:
-        return circle.decide(v, dict(self.options), self.variant)
+        return circle.decide(v, self.options, self.variant)
 
     def decide_segment(self, v: SegmentView) -> Decision | None:
-        return line.decide(v, dict(self.options), self.variant)
+        return line.decide(v, self.options, self.variant)
 
     def look_circle(self, ring: Ring, i: int, orientation: int) -> Decision | None:
         """Robot i's decision in world coordinates, its frame oriented by ``orientation``."""
@@ -52,14 +57,8 @@ class Algorithm:
         d = self.decide_segment(v)
         return None if d is None else segment_to_world(d, seg, orientation)
 
-    def __hash__(self):
-        return hash((self.name, tuple(sorted(self.options.items()))))
-
-    def __eq__(self, other):
-        return isinstance(other, Algorithm) and self.name == other.name and dict(self.options) == dict(other.options)
-
 
 def get_algorithm(name: str, options: Mapping[str, str] | None = None) -> Algorithm:
     if name not in ALGORITHMS:
         raise InputError(f"unknown algorithm '{name}' (known: {', '.join(ALGORITHMS)})")
-    return Algorithm(name, MappingProxyType(resolve_options(options)))
+    return Algorithm(name, tuple(sorted(resolve_options(options).items())))

@@ -1,0 +1,213 @@
+"""The discretised Look-Compute-Move semantics the explorer enumerates.
+
+State.  One entry per robot, indexed by robot identity: ``(pos, target,
+direction, moved)``.  An idle robot has ``target = -1, direction = 0,
+moved = 0``.  A committed robot carries the pending move it computed from the
+snapshot taken at its Look, and ``moved = min(ticks moved since the Look, δ)``.
+
+ASYNC (default).  From any state the adversary may
+  (a) let an idle robot Look and Compute: it commits to what the algorithm
+      returns for the configuration as it is now, in a frame orientation the
+      adversary picks (both are explored when they give different answers);
+      a null move leaves the robot idle (a self-loop, kept for fairness);
+  (b) let a committed robot move one tick along its direction; reaching the
+      destination makes it idle;
+  (c) stop a committed robot that has moved at least δ ticks since its Look
+      (non-rigid motion), making it idle; with ``rigid`` there is no stop.
+Robots are therefore seen mid-move and act on stale snapshots.
+
+SSYNC / FSYNC.  States are between rounds (every robot idle).  In a round a
+non-empty subset (SSYNC) or all (FSYNC) of the robots Look at the same
+configuration; each that gets a move travels an adversarial number of ticks
+k with min(δ, d) <= k <= d (k = d when rigid), all at the same time.  A round
+collides when the arcs two robots sweep (a robot that does not move sweeps
+its point) meet: the adversary controls speeds and can make them meet.
+
+Collision (ASYNC).  A move onto a tick held by another robot.  On a ring of
+ticks no robot can pass another without stepping onto its tick, so this is
+exactly "two robots share a point".  A collision state is recorded and not
+expanded (the algorithms are undefined with multiplicities, Lemma lemma1).
+
+Segment.  The same, on [0, m]; destinations lie inside, so no robot leaves it.
+
+Everything is integer ticks; the continuous model is approximated by the
+grid (a robot can be stopped only on ticks).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from itertools import combinations, product
+from typing import Iterator
+
+from scheduler_explorer.oracle import DomainSpec
+
+IDLE = (-1, 0, 0)
+SCHEDULERS = ("async", "ssync", "fsync")
+
+
+@dataclass(frozen=True)
+class Semantics:
+    spec: DomainSpec
+    scheduler: str = "async"
+    rigid: bool = False
+    delta: int = 1
+
+    @property
+    def ticks(self) -> int:
+        return self.spec.ticks
+
+    @property
+    def circle(self) -> bool:
+        return self.spec.domain == "circle"
+
+
+@dataclass(frozen=True)
+class Step:
+    """One atomic step of a trace (the trace format's ``steps`` entries)."""
+
+    action: str  # "look" | "move" | "stop"
+    robot: int
+    target: int | None = None
+    direction: int | None = None
+    to: int | None = None
+
+    def as_dict(self) -> dict:
+        if self.action == "look":
+            return {"action": "look", "robot": self.robot, "target": self.target, "direction": self.direction}
+        if self.action == "move":
+            return {"action": "move", "robot": self.robot, "to": self.to}
+        return {"action": "stop", "robot": self.robot}
+
+
+@dataclass(frozen=True)
+class Transition:
+    """A successor of a state, with what happened, as the explorer needs it.
+
+    ``steps`` is one step for ASYNC and a whole round for SSYNC/FSYNC.
+    ``moved_ticks`` counts single-tick moves; ``commits`` lists (robot,
+    target, polygon) of the Looks that committed; ``collision`` names the two
+    robots that met, or is None; ``actors`` are the robots that acted.
+    """
+
+    steps: tuple[Step, ...]
+    next: tuple
+    moved_ticks: int
+    commits: tuple
+    collision: tuple[int, int] | None
+    actors: tuple[int, ...]
+    self_loop: bool = False
+
+
+def initial_state(positions) -> tuple:
+    return tuple((p,) + IDLE for p in positions)
+
+
+def positions_of(state) -> tuple[int, ...]:
+    return tuple(r[0] for r in state)
+
+
+def all_idle(state) -> bool:
+    return all(r[1] < 0 for r in state)
+
+
+def successors(sem: Semantics, oracle, state) -> Iterator[Transition]:
+    if sem.scheduler == "async":
+        yield from _async(sem, oracle, state)
+    else:
+        yield from _rounds(sem, oracle, state)
+
+
+def _step(sem: Semantics, x: int, d: int) -> int:
+    return (x + d) % sem.ticks if sem.circle else x + d
+
+
+def _async(sem: Semantics, oracle, state) -> Iterator[Transition]:
+    pos = positions_of(state)
+    order = sorted(range(len(state)), key=lambda i: pos[i])
+    choices = None
+    for i, (x, tgt, dr, mv) in enumerate(state):
+        if tgt < 0:
+            if choices is None:
+                sorted_choices = oracle.choices(tuple(sorted(pos)))
+                choices = {order[k]: sorted_choices[k] for k in range(len(order))}
+            for c in choices[i]:
+                if c is None:
+                    yield Transition((Step("look", i, None, 1),), state, 0, (), None, (i,), self_loop=True)
+                    continue
+                t, d, poly = c
+                nxt = state[:i] + ((x, t, d, 0),) + state[i + 1:]
+                yield Transition((Step("look", i, t, d),), nxt, 0, ((i, t, poly),), None, (i,))
+        else:
+            y = _step(sem, x, dr)
+            hit = next((k for k, r in enumerate(state) if k != i and r[0] == y), None)
+            if y == tgt:
+                mover = (y,) + IDLE
+            else:
+                mover = (y, tgt, dr, min(mv + 1, sem.delta))
+            nxt = state[:i] + (mover,) + state[i + 1:]
+            yield Transition((Step("move", i, to=y),), nxt, 1, (), None if hit is None else (i, hit), (i,))
+            if not sem.rigid and mv >= sem.delta:
+                nxt = state[:i] + ((x,) + IDLE,) + state[i + 1:]
+                yield Transition((Step("stop", i),), nxt, 0, (), None, (i,))
+
+
+def _swept(sem: Semantics, x: int, d: int, k: int) -> set[int]:
+    return {_step(sem, x, d * j) for j in range(k + 1)}
+
+
+def _rounds(sem: Semantics, oracle, state) -> Iterator[Transition]:
+    pos = positions_of(state)
+    n = len(state)
+    order = sorted(range(n), key=lambda i: pos[i])
+    sorted_choices = oracle.choices(tuple(sorted(pos)))
+    choices = {order[k]: tuple(c for c in sorted_choices[k] if c is not None) for k in range(n)}
+    movers = [i for i in range(n) if choices[i]]
+    if sem.scheduler == "fsync":
+        subsets = [tuple(movers)] if movers else []
+    else:
+        subsets = [s for r in range(1, len(movers) + 1) for s in combinations(movers, r)]
+        if len(movers) < n:
+            # Activating only robots with a null move changes nothing.
+            idle = tuple(i for i in range(n) if not choices[i])
+            yield Transition(tuple(Step("look", i, None, 1) for i in idle[:1]), state, 0, (), None, idle, self_loop=True)
+    for subset in subsets:
+        for picks in product(*(choices[i] for i in subset)):
+            amounts = []
+            for i, (t, d, _) in zip(subset, picks):
+                dist = ((t - pos[i]) * d) % sem.ticks if sem.circle else abs(t - pos[i])
+                lo = dist if sem.rigid else min(sem.delta, dist)
+                amounts.append(range(lo, dist + 1))
+            for ks in product(*amounts):
+                yield _round(sem, state, subset, picks, ks)
+
+
+def _round(sem, state, subset, picks, ks) -> Transition:
+    pos = list(positions_of(state))
+    steps = [Step("look", i, t, d) for i, (t, d, _) in zip(subset, picks)]
+    swept = {}
+    new = list(state)
+    moved = 0
+    for i, (t, d, _), k in zip(subset, picks, ks):
+        x = pos[i]
+        for j in range(1, k + 1):
+            steps.append(Step("move", i, to=_step(sem, x, d * j)))
+        y = _step(sem, x, d * k)
+        if y != t:
+            steps.append(Step("stop", i))
+        swept[i] = _swept(sem, x, d, k)
+        new[i] = (y,) + IDLE
+        moved += k
+    collision = None
+    n = len(state)
+    for a in range(n):
+        for b in range(a + 1, n):
+            sa = swept.get(a, {pos[a]})
+            sb = swept.get(b, {pos[b]})
+            if sa & sb:
+                collision = (a, b)
+                break
+        if collision:
+            break
+    commits = tuple((i, t, poly) for i, (t, d, poly) in zip(subset, picks))
+    return Transition(tuple(steps), tuple(new), moved, commits, collision, tuple(subset))

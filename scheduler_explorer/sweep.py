@@ -1,0 +1,138 @@
+"""Explore every start of a given n and tick count, and aggregate.
+
+A sweep is a list of independent per-start explorations, so it parallelises
+by starts: ``run_sweep`` takes a ``map`` function (built-in ``map`` for one
+process, a process pool's or a Dask client's for more) and the results are
+identical whatever it is, because every start is explored the same way and
+results are sorted by start.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from model.algorithms.registry import Algorithm, get_algorithm
+from model.classes import class_of
+from model.geometry import Ring, Segment, all_rings, all_segments
+from scheduler_explorer.explorer import ExploreSettings, explore_start
+from scheduler_explorer.oracle import CachedOracle, DomainSpec, NaiveOracle
+from scheduler_explorer.properties import PROPERTY_NAMES
+
+
+@dataclass(frozen=True)
+class StartResult:
+    """What a sweep keeps of one exploration (plain data, picklable)."""
+
+    positions: tuple[int, ...]
+    cls: str
+    states: int
+    transitions: int
+    complete: bool
+    verdicts: tuple[tuple[str, str], ...]
+    traces: tuple[tuple[str, dict], ...] = ()
+
+    def verdict(self, prop: str) -> str:
+        return dict(self.verdicts)[prop]
+
+
+@dataclass
+class SweepResult:
+    settings: dict
+    ticks: int
+    n: int
+    starts: list[StartResult] = field(default_factory=list)
+    interrupted: bool = False
+
+    @property
+    def total_states(self) -> int:
+        return sum(s.states for s in self.starts)
+
+    @property
+    def total_transitions(self) -> int:
+        return sum(s.transitions for s in self.starts)
+
+    def violating(self, prop: str) -> list[StartResult]:
+        return [s for s in self.starts if s.verdict(prop) == "violated"]
+
+    def counts(self) -> dict[str, int]:
+        return {p: len(self.violating(p)) for p in PROPERTY_NAMES}
+
+    def counts_by_class(self) -> dict[str, dict[str, int]]:
+        out: dict[str, dict[str, int]] = {}
+        for s in self.starts:
+            row = out.setdefault(s.cls, {"starts": 0, **{p: 0 for p in PROPERTY_NAMES}})
+            row["starts"] += 1
+            for p in PROPERTY_NAMES:
+                if s.verdict(p) == "violated":
+                    row[p] += 1
+        return dict(sorted(out.items()))
+
+
+def starts_for(domain: str, n: int, ticks: int) -> list[tuple[int, ...]]:
+    if domain == "circle":
+        return [r.positions for r in all_rings(n, ticks)]
+    return [s.positions for s in all_segments(n, ticks)]
+
+
+def settings_key(s: ExploreSettings) -> dict:
+    d = {f: getattr(s, f) for f in ("domain", "scheduler", "rigid", "delta", "reduction", "cache", "max_states")}
+    d["algorithm"] = s.algorithm.name
+    d["options"] = dict(s.algorithm.options)
+    return d
+
+
+def settings_from_key(d: dict) -> ExploreSettings:
+    alg = get_algorithm(d["algorithm"], d["options"])
+    return ExploreSettings(alg, d["domain"], d["scheduler"], d["rigid"], d["delta"], d["reduction"], d["cache"], d["max_states"])
+
+
+class _Worker:
+    """Explores starts for one settings/ticks, keeping its decision cache between starts."""
+
+    def __init__(self, key: dict, ticks: int, with_traces: bool):
+        self.settings = settings_from_key(key)
+        self.ticks = ticks
+        self.with_traces = with_traces
+        spec = DomainSpec(self.settings.domain, ticks)
+        self.oracle = (CachedOracle if self.settings.cache else NaiveOracle)(self.settings.algorithm, spec)
+
+    def __call__(self, positions) -> StartResult:
+        e = explore_start(self.ticks, positions, self.settings, oracle=self.oracle)
+        cls = class_of(Ring(self.ticks, positions)) if self.settings.domain == "circle" else "segment"
+        traces = ()
+        if self.with_traces:
+            traces = tuple((p, e.trace(p)) for p in PROPERTY_NAMES if p in e.violations)
+        return StartResult(tuple(positions), cls, e.n_states, e.n_transitions, e.complete,
+                           tuple(e.verdicts().items()), traces)
+
+
+_WORKERS: dict = {}
+
+
+def explore_one(args) -> StartResult:
+    """Top-level (picklable) entry for worker processes: (settings_key, ticks, positions, with_traces)."""
+    key, ticks, positions, with_traces = args
+    wk = (repr(sorted(key.items())), ticks, with_traces)
+    w = _WORKERS.get(wk)
+    if w is None:
+        # One cache per worker process: the decision cache is what makes sweeps fast.
+        _WORKERS.clear()
+        w = _WORKERS[wk] = _Worker(key, ticks, with_traces)
+    return w(positions)
+
+
+def run_sweep(n: int, ticks: int, settings: ExploreSettings, mapper=map, with_traces: bool = True,
+              progress=None, starts=None) -> SweepResult:
+    """Explore every start (or ``starts``); ``progress(done, total, result)`` is called after each."""
+    starts = starts_for(settings.domain, n, ticks) if starts is None else starts
+    key = settings_key(settings)
+    result = SweepResult(key, ticks, n)
+    try:
+        for k, r in enumerate(mapper(explore_one, [(key, ticks, p, with_traces) for p in starts])):
+            result.starts.append(r)
+            if progress is not None:
+                progress(k + 1, len(starts), r)
+    except KeyboardInterrupt:
+        result.interrupted = True
+    result.starts.sort(key=lambda s: s.positions)
+    return result
