@@ -71,12 +71,13 @@ def _route(ring: Ring, j: int, target: int, opt, variant) -> tuple[int, int] | N
         routes = [(1, cw), (-1, ccw)]
     else:
         return None
-    if variant == "longer_arc":
-        routes = [routes[1]]
-    elif opt["path"] == "shortest":
+    if opt["path"] == "shortest":
         routes = routes[:1]
     for direction, dist in routes:
         if variant == "no_free_path" or _free(ring, j, direction, dist, opt["free_path"] == "closed"):
+            if variant == "longer_arc":
+                # Checks the arc it meant to take, then travels the other one.
+                return -direction, m - dist
             return direction, dist
     return None
 
@@ -138,6 +139,8 @@ def plan(ring: Ring, opt: dict, variant: str | None = None) -> Plan:
     fv = [view_plus(ring, i) for i in range(n)]
 
     def by_view(indices):
+        if variant == "orientation_tie":
+            return min(indices, key=lambda i: (fv[i], i))
         return min(indices, key=lambda i: (vs[i], fv[i], i))
 
     def single(routine: str, e: int, exclude=()) -> Plan:

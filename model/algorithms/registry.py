@@ -22,8 +22,8 @@ from model.geometry import Ring, Segment
 ALGORITHMS: Mapping[str, tuple[str | None, str]] = MappingProxyType({
     "paper": (None, "the paper's algorithms as written (MinSumUniformCircleFormation; 1dMinSumL on the segment)"),
     "bug-no-free-path": ("no_free_path", "planted bug: candidates ignore the free-path check"),
-    "bug-longer-arc": ("longer_arc", "planted bug: a robot travels the longer arc to its destination"),
-    "bug-orientation-tie": ("orientation_tie", "planted bug: ties between candidates are broken by the view in the robot's own frame, so the two orientations can disagree"),
+    "bug-longer-arc": ("longer_arc", "planted bug: a robot checks the shorter arc for a free path, then travels the longer one"),
+    "bug-orientation-tie": ("orientation_tie", "planted bug: the extremal robot and ties between candidates are chosen by the clockwise view of the robot's own frame instead of the view, so the two orientations can disagree"),
 })
 
 

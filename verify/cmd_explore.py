@@ -1,0 +1,75 @@
+"""``verify explore``: every adversarial execution from one start."""
+
+from __future__ import annotations
+
+import argparse
+import os
+
+from model.geometry import Segment
+from scheduler_explorer.explorer import explore_start
+from scheduler_explorer.properties import PROPERTIES
+from verify.args import add_start_arguments, positive_int, start_from_args
+from verify.common import add_semantics_arguments, settings_from_args, trace_filename, write_json
+from verify.jsonout import dumps
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        "explore", help="explore every adversarial execution from one start and check the properties",
+        description="Breadth-first exploration of all executions of the algorithm from one start under an "
+                    "adversarial scheduler; a violated property gets a shortest counterexample trace.",
+        epilog="example: verify explore --ticks 16 0,1,3,5 --out traces/")
+    add_start_arguments(p)
+    add_semantics_arguments(p)
+    p.add_argument("--no-reduction", action="store_true", help="store every concrete state (no symmetry reduction)")
+    p.add_argument("--max-states", type=positive_int, default=2_000_000, help="bound on stored states; hitting it makes verdicts unknown")
+    p.add_argument("--out", default="verify-traces", help="directory for counterexample traces (default ./verify-traces)")
+    p.add_argument("--graph", metavar="FILE.graphml", help="write the state graph as GraphML")
+    p.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    return p
+
+
+def run(args, out, err) -> int:
+    start = start_from_args(args)
+    domain = "segment" if isinstance(start, Segment) else "circle"
+    ticks = start.length if domain == "segment" else start.ticks
+    settings = settings_from_args(args, domain, "none" if args.no_reduction else "fast")
+    e = explore_start(ticks, start.positions, settings)
+    files = {}
+    for prop in e.violations:
+        tr = e.trace(prop)
+        path = os.path.join(args.out, trace_filename(tr))
+        write_json(path, tr)
+        files[prop] = path
+    if args.graph:
+        import networkx as nx
+
+        os.makedirs(os.path.dirname(args.graph) or ".", exist_ok=True)
+        nx.write_graphml(e.to_networkx(), args.graph)
+    verdicts = e.verdicts()
+    result = {
+        "domain": domain, "ticks": ticks, "n": len(start.positions), "positions": list(start.positions),
+        "scheduler": settings.scheduler, "rigid": settings.rigid, "delta": settings.delta,
+        "algorithm": settings.algorithm.name, "options": settings.algorithm.options,
+        "reduction": settings.reduction, "states": e.n_states, "transitions": e.n_transitions,
+        "complete": e.complete, "goal_states": e.goal_states, "deadlocks": e.deadlocks,
+        "polygon": list(e.start_polygons[0]) if len(e.start_polygons) == 1 else [list(p) for p in e.start_polygons],
+        "properties": {p.name: {"verdict": verdicts[p.name], "trace": files.get(p.name),
+                                "violation": e.violations[p.name].detail.get("text") if p.name in e.violations else None}
+                       for p in PROPERTIES},
+    }
+    if args.json:
+        print(dumps(result), file=out)
+    else:
+        print(f"{domain} of {ticks} ticks, robots at {list(start.positions)}; {settings.scheduler}"
+              f"{' rigid' if settings.rigid else f', non-rigid (delta={settings.delta})'}; algorithm {settings.algorithm.name}", file=out)
+        print(f"states: {e.n_states}, transitions: {e.n_transitions}"
+              + ("" if e.complete else f" (bound of {settings.max_states} states hit: verdicts are unknown)"), file=out)
+        width = max(len(p.name) for p in PROPERTIES)
+        for p in PROPERTIES:
+            v = verdicts[p.name]
+            line = f"  {p.name:<{width}}  {v}"
+            if p.name in files:
+                line += f"  {e.violations[p.name].detail.get('text')}  [{files[p.name]}]"
+            print(line, file=out)
+    return 0 if all(v == "holds" for v in verdicts.values()) else 1

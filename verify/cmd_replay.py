@@ -1,0 +1,73 @@
+"""``verify replay``: re-execute a counterexample trace and show it step by step."""
+
+from __future__ import annotations
+
+import argparse
+
+from model.errors import InputError
+from scheduler_explorer.trace import ReplayError, replay
+from verify.common import load_json
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        "replay", help="re-execute a counterexample trace against the model and confirm its violation",
+        description="Replays a minsum-verify/trace@1 JSON file: every step must be legal, every Look must commit "
+                    "to what the named algorithm really returns, and the violation must be there. "
+                    "Exit 0 when the trace reproduces, 1 when it does not, 2 for an unreadable file.")
+    p.add_argument("trace", help="trace JSON file")
+    p.add_argument("--quiet", action="store_true", help="print only the verdict")
+    return p
+
+
+def strip(positions, targets, ticks: int, width: int = 80) -> str:
+    """One line picture of the ring (or segment): robot ids at their ticks, '*' for a pending target."""
+    cells = ["."] * ticks if ticks <= width else None
+    if cells is None:
+        return "  ".join(f"r{i}@{p}" + (f"->{t}" if t is not None else "") for i, (p, t) in enumerate(zip(positions, targets)))
+    for t in targets:
+        if t is not None and 0 <= t < ticks:
+            cells[t] = "*"
+    for i, p in enumerate(positions):
+        if 0 <= p < ticks:
+            cells[p] = "X" if cells[p] not in (".", "*") else (str(i) if i < 10 else chr(ord("a") + i - 10))
+    return "".join(cells)
+
+
+def describe(step) -> str:
+    if step is None:
+        return "start"
+    if step.action == "look":
+        if step.target is None:
+            return f"r{step.robot} looks: no move"
+        return f"r{step.robot} looks: go to {step.target} {'clockwise' if step.direction == 1 else 'counter-clockwise'}"
+    if step.action == "move":
+        return f"r{step.robot} moves to {step.to}"
+    return f"r{step.robot} is stopped"
+
+
+def run(args, out, err) -> int:
+    trace = load_json(args.trace)
+    try:
+        records = replay(trace)
+    except ReplayError as e:
+        print(f"does not reproduce: {e}", file=out)
+        return 1
+    except (KeyError, TypeError, ValueError) as e:
+        if isinstance(e, InputError):
+            raise
+        raise InputError(f"malformed trace: {e}") from None
+    m = int(trace["ticks"])
+    if not args.quiet:
+        print(f"{trace['domain']} of {m} ticks, n = {trace['n']}, {trace['scheduler']}, algorithm {trace['algorithm']}, "
+              f"property {trace['property']}", file=out)
+        loop = trace.get("loop_start")
+        for k, rec in enumerate(records):
+            s = rec["state"]
+            pos = [r[0] for r in s]
+            tg = [None if r[1] < 0 else r[1] for r in s]
+            mark = " <- cycle starts" if loop is not None and k == loop else ""
+            ds = "" if rec["d_star"] is None else f"D*={rec['d_star']:<3}"
+            print(f"{k:4d} {ds:7} {strip(pos, tg, m if trace['domain'] == 'circle' else m + 1)}  {describe(rec['step'])}{mark}", file=out)
+    print(f"reproduces: {trace['property']} violated: {trace['violation'].get('text', '')}", file=out)
+    return 0
