@@ -97,11 +97,10 @@ def _witness_figure(claim_id: str, w: dict, domain: str) -> str:
     pos = w.get("positions", [])
     m = w.get("ticks")
     title = f"{claim_id}: counterexample start"
-    sub = w.get("text", "")[:90]
+    sub = f"{m} ticks, robots at {pos}"
     if domain == "segment":
-        return segment_svg(m, pos, title=title, subtitle=sub)
-    poly = w.get("polygon")
-    return circle_svg(m, pos, polygon=poly, title=title, subtitle=sub)
+        return segment_svg(m, pos, title=title, subtitle=sub, note=w.get("text", ""))
+    return circle_svg(m, pos, polygon=w.get("polygon"), title=title, subtitle=sub, note=w.get("text", ""))
 
 
 def write_report(res, out_dir: str, argv: list[str]) -> dict:
