@@ -188,12 +188,14 @@ def _parse_number(token: str) -> Fraction:
         if "/" in tok:
             a, b = tok.split("/", 1)
             num, den = int(a), int(b)
-            if den == 0:
-                raise InputError(f"'{tok}' divides by zero")
-            return Fraction(num, den)
-        return Fraction(tok)
+        else:
+            return Fraction(tok)
     except (ValueError, ZeroDivisionError):
         raise InputError(f"'{tok}' is not a number") from None
+    # Outside the try: InputError is a ValueError and would be swallowed above.
+    if den == 0:
+        raise InputError(f"'{tok}' divides by zero")
+    return Fraction(num, den)
 
 
 def parse_numbers(text: str | Sequence[str]) -> list[Fraction]:
@@ -203,6 +205,13 @@ def parse_numbers(text: str | Sequence[str]) -> list[Fraction]:
     else:
         tokens = [t for part in text for t in str(part).split(",")]
     return [_parse_number(t) for t in tokens]
+
+
+def _reject_duplicate_fractions(vals: list[Fraction]) -> None:
+    """Report duplicates as the user wrote them (fractions), not as the ticks they become."""
+    dup = sorted({v for v in vals if vals.count(v) > 1})
+    if dup:
+        raise InputError(f"duplicate position(s) {', '.join(map(str, dup))}: robots start at distinct points")
 
 
 def ring_from_numbers(values: Iterable[Fraction], ticks: int | None = None) -> Ring:
@@ -225,6 +234,7 @@ def ring_from_numbers(values: Iterable[Fraction], ticks: int | None = None) -> R
     for v in vals:
         if not 0 <= v < 1:
             raise InputError(f"position {v} is not a fraction of a turn in [0, 1) (give --ticks for tick positions)")
+    _reject_duplicate_fractions(vals)
     m = lcm(len(vals), *(v.denominator for v in vals))
     return Ring(m, tuple(int(v * m) for v in vals))
 
@@ -249,6 +259,7 @@ def segment_from_numbers(values: Iterable[Fraction], length: int | None = None) 
     for v in vals:
         if not 0 <= v <= 1:
             raise InputError(f"position {v} is not a fraction of the segment in [0, 1]")
+    _reject_duplicate_fractions(vals)
     m = lcm(2 * len(vals), *(v.denominator for v in vals))
     return Segment(m, tuple(int(v * m) for v in vals))
 

@@ -1,0 +1,125 @@
+"""Run claims: solve the negation, turn a model into a witness, re-check it in model/."""
+
+from __future__ import annotations
+
+import os
+import time
+from fractions import Fraction
+
+import z3
+
+from model.errors import InputError
+from proofs.verdict import ClaimResult, Verdict
+
+# A witness on a small grid is easier to read and cheaper to re-check: each real
+# variable in turn is pinned to the nearest multiple of 1/(g*n) for a small g
+# that keeps the assertions satisfiable (each try briefly), else to its value.
+GRIDS = (1, 2, 4, 6, 12, 24)
+TRY_MS = 1000
+
+
+def _real_vars(model: z3.ModelRef):
+    return sorted((d() for d in model.decls() if d.arity() == 0 and d.range() == z3.RealSort()), key=str)
+
+
+def _nicer_model(solver: z3.Solver, model: z3.ModelRef, n: int, budget: float):
+    deadline = time.perf_counter() + budget
+    solver.push()
+    try:
+        for x in _real_vars(model):
+            q = model.eval(x, model_completion=True)
+            q = Fraction(q.numerator_as_long(), q.denominator_as_long())
+            tries = []
+            for g in GRIDS:
+                c = Fraction(round(q * g * n), g * n)
+                if c not in tries:
+                    tries.append(c)
+            for c in tries + [q]:
+                left = deadline - time.perf_counter()
+                if left <= 0 and c != q:
+                    continue
+                solver.push()
+                solver.add(x == z3.RealVal(f"{c.numerator}/{c.denominator}"))
+                solver.set("timeout", max(1, int(min(TRY_MS / 1000, max(left, 0.05)) * 1000)))
+                if solver.check() == z3.sat:
+                    model = solver.model()
+                    solver.pop()
+                    solver.add(x == z3.RealVal(f"{c.numerator}/{c.denominator}"))
+                    break
+                solver.pop()
+        return model
+    finally:
+        solver.pop()
+
+
+def _add_stats(acc: dict, solver: z3.Solver) -> None:
+    """Sum z3's numeric statistics over the cases (max for memory)."""
+    st = solver.statistics()
+    for k in st.keys():
+        v = st.get_key_value(k)
+        if not isinstance(v, (int, float)):
+            continue
+        acc[k] = max(acc.get(k, 0), v) if "memory" in k else acc.get(k, 0) + v
+
+
+def _smt2_name(claim_id: str, n: int, case: int | None) -> str:
+    base = claim_id.replace(":", "_").replace("/", "_") + f"-n{n}"
+    return base + (f"-case{case:03d}" if case is not None else "") + ".smt2"
+
+
+def run_claim(claim_id: str, n: int, timeout: float = 60, smt2_dir: str | None = None) -> ClaimResult:
+    from proofs.claims import CLAIMS
+
+    if claim_id not in CLAIMS:
+        raise InputError(f"unknown claim '{claim_id}' (known: {', '.join(CLAIMS)})")
+    if not isinstance(n, int) or n < 2:
+        raise InputError(f"n must be an integer >= 2, got {n!r}")
+    t0 = time.perf_counter()
+    q = CLAIMS[claim_id].build(n)
+    stats: dict = {"cases": len(q.cases), "build_seconds": round(time.perf_counter() - t0, 3)}
+    solve = 0.0
+    for idx, case in enumerate(q.cases):
+        left = timeout - (time.perf_counter() - t0)
+        if left <= 0:
+            return ClaimResult(claim_id, n, Verdict.UNKNOWN, time.perf_counter() - t0, None,
+                               f"timeout after {idx} of {len(q.cases)} cases", stats)
+        solver = z3.Solver()
+        solver.set("timeout", max(1, int(left * 1000)))
+        solver.add(case)
+        if smt2_dir:
+            os.makedirs(smt2_dir, exist_ok=True)
+            with open(os.path.join(smt2_dir, _smt2_name(claim_id, n, idx if len(q.cases) > 1 else None)), "w") as fh:
+                fh.write(solver.to_smt2())
+        t1 = time.perf_counter()
+        res = solver.check()
+        solve += time.perf_counter() - t1
+        _add_stats(stats, solver)
+        stats["solve_seconds"] = round(solve, 3)
+        if res == z3.unsat:
+            continue
+        if res != z3.sat:
+            return ClaimResult(claim_id, n, Verdict.UNKNOWN, time.perf_counter() - t0, None,
+                               f"solver: {solver.reason_unknown()} (case {idx + 1} of {len(q.cases)})", stats)
+        budget = max(0.0, min(12.0, timeout - (time.perf_counter() - t0)))
+        values = q.extract(idx, _nicer_model(solver, solver.model(), n, budget))
+        witness, failure, description = q.recheck(n, values)
+        secs = time.perf_counter() - t0
+        if failure is not None:
+            return ClaimResult(claim_id, n, Verdict.UNKNOWN, secs, witness,
+                               f"witness failed model re-check: {failure}", stats)
+        return ClaimResult(claim_id, n, Verdict.REFUTED, secs, witness, description, stats)
+    return ClaimResult(claim_id, n, Verdict.PROVED, time.perf_counter() - t0, None,
+                       "negation unsat" + (f" in all {len(q.cases)} cases" if len(q.cases) > 1 else ""), stats)
+
+
+def run_claims(n: int, claim_ids=None, timeout: float = 60, smt2_dir: str | None = None) -> list[ClaimResult]:
+    """Every claim (or those named) for this n, in registry order."""
+    from proofs.claims import CLAIM_IDS
+
+    ids = list(CLAIM_IDS if claim_ids is None else claim_ids)
+    for cid in ids:
+        if cid not in CLAIM_IDS:
+            raise InputError(f"unknown claim '{cid}' (known: {', '.join(CLAIM_IDS)})")
+    if not isinstance(n, int) or n < 2:
+        raise InputError(f"n must be an integer >= 2, got {n!r}")
+    return [run_claim(cid, n, timeout, smt2_dir) for cid in ids]

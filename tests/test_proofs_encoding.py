@@ -1,0 +1,126 @@
+"""The Z3 encoding, evaluated at exact rational points, agrees with model/ term by term."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import pytest
+import z3
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from model.algorithms.circle import plan
+from model.algorithms.options import resolve_options
+from model.algorithms.registry import get_algorithm
+from model.classes import classify
+from model.costs import anchored_cost, brute_matching_cost, d_star, extremal, is_invariant, polygon_through
+from model.geometry import Ring, arc_dist
+from model.symmetry import reflections, rotations, symmetry_group
+from model.views import view
+from proofs.encoding import AnchoredRoutes, Config, arc, not_optimal, num, plan_misses
+
+OPT = resolve_options()
+ALG = get_algorithm("paper")
+SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+
+def ev(e):
+    v = z3.simplify(e)
+    if z3.is_bool(v):
+        assert z3.is_true(v) or z3.is_false(v), v
+        return z3.is_true(v)
+    if z3.is_int_value(v):
+        return Fraction(v.as_long())
+    return Fraction(v.numerator_as_long(), v.denominator_as_long())
+
+
+@st.composite
+def rings(draw, ns=(3, 4, 5, 6)):
+    n = draw(st.sampled_from(ns))
+    m = n * draw(st.integers(2, 8))
+    rest = draw(st.lists(st.integers(1, m - 1), min_size=n - 1, max_size=n - 1, unique=True))
+    return Ring(m, (0, *rest))
+
+
+def config(ring: Ring) -> Config:
+    return Config([num(Fraction(x, ring.ticks)) for x in ring.positions])
+
+
+@given(st.fractions(-3, 3), st.integers(0, 2))
+def test_arc_is_distance_to_nearest_integer(d, slack):
+    lo, hi = d - slack, d + Fraction(slack, 3)
+    assert ev(arc(num(d), lo, hi)) == arc_dist(d, 0, 1)
+
+
+@SETTINGS
+@given(rings())
+def test_costs_symmetry_classes_views(ring):
+    c, n, m = config(ring), ring.n, ring.ticks
+    assert [ev(d) for d in c.D] == [Fraction(anchored_cost(ring, i), m) for i in range(n)]
+    assert ev(c.Dstar) == Fraction(d_star(ring), m)
+    assert tuple(i for i in range(n) if ev(c.ext(i))) == extremal(ring)
+    assert ev(c.lines) == len(reflections(ring))
+    rots = set(rotations(ring))
+    assert [ev(c.rot(j)) for j in range(n)] == [ring.positions[j] in rots for j in range(n)]
+    assert ev(c.uniform) == ring.is_uniform()
+    assert [k for k, b in c.classes.items() if ev(b)] == [classify(ring).cls]
+    for i in range(n):
+        for j in range(n):
+            assert ev(c.view_le(i, j)) == (view(ring, i) <= view(ring, j))
+
+
+@SETTINGS
+@given(rings(), st.data())
+def test_polygons(ring, data):
+    c, n, m = config(ring), ring.n, ring.ticks
+    v = data.draw(st.integers(0, m - 1))
+    vf = Fraction(v, m)
+    poly = polygon_through(ring, v)
+    assert ev(c.invariant(num(vf), vf, vf)) == is_invariant(poly, symmetry_group(ring), m)
+    assert ev(not_optimal(c, num(vf), vf, vf)) == (brute_matching_cost(ring.positions, poly, m) > d_star(ring))
+    A = c.poly_arcs(num(vf), vf, vf)
+    assert all(ev(A[j][s]) == Fraction(arc_dist(ring.positions[j], (v + s * m // n) % m, m), m)
+               for j in range(n) for s in range(n))
+    for i in range(n):
+        B = c.robot_poly_arcs(i)
+        assert all(ev(B[j][s]) == Fraction(arc_dist(ring.positions[j], ring.positions[i] + s * m // n, m), m)
+                   for j in range(n) for s in range(n))
+    for j in range(n):
+        assert ev(c.on_poly(j, num(vf), vf, vf)) == (ring.positions[j] in poly)
+
+
+@SETTINGS
+@given(rings(), st.data())
+def test_plan_polygon_and_selection(ring, data):
+    n, m = ring.n, ring.ticks
+    p = plan(ring, OPT)
+    # plan_misses against an arbitrary robot's n-gon
+    e = data.draw(st.integers(0, n - 1))
+    xe = Fraction(ring.positions[e], m)
+    misses = ev(plan_misses(config(ring), num(xe), xe, xe))
+    assert misses == (p.polygon != polygon_through(ring, ring.positions[e]))
+    if p.anchor is None or p.routine == "done":
+        return
+    # rotate the anchor to tick 0: the encoding's normalisation
+    r0 = ring.rotate(-ring.positions[p.anchor])
+    p0 = plan(r0, OPT)
+    assert p0.anchor == 0
+    routes = AnchoredRoutes(config(r0), 0, exclude_ext=p0.routine == "RotSymM1dMinSumC")
+    for r in range(n):
+        for o in (1, -1):
+            d = ALG.look_circle(r0, r, o)
+            sel = ev(routes.selected(r, z3.BoolVal(o == 1)))
+            assert sel == (d is not None), (r0, r, o)
+            if d is not None:
+                assert ev(routes.plus(r, z3.BoolVal(o == 1))) == (d.direction == 1)
+                assert Fraction(d.target, m) == ev(routes.target(r)) % 1
+                assert ev(routes.dist[r]) == Fraction(arc_dist(r0.positions[r], d.target, m), m)
+
+
+@pytest.mark.parametrize("n", [3, 4, 5, 6])
+def test_every_reflection_type_is_a_distinct_line(n):
+    """The regular n-gon has n lines of symmetry, one per combinatorial type."""
+    ring = Ring(n, tuple(range(n)))
+    c = config(ring)
+    assert [ev(c.refl(k)) for k in range(n)] == [True] * n
+    assert ev(c.lines) == n == len(reflections(ring))

@@ -1,0 +1,50 @@
+"""``verify prove``: Z3 verdicts on the paper's claims for one n (see ``proofs``)."""
+
+from __future__ import annotations
+
+import argparse
+
+from model.errors import InputError
+from proofs import claim_ids, run_claims
+from verify.jsonout import dumps
+
+
+def add_parser(sub) -> argparse.ArgumentParser:
+    p = sub.add_parser(
+        "prove", help="prove or refute the paper's claims with Z3 for a fixed number of robots",
+        description="For each claim, Z3 searches real positions for a counterexample: PROVED when there is none, "
+                    "REFUTED with a witness re-checked in the exact model, UNKNOWN on timeout.",
+        epilog="example: verify prove --n 4 --claim thm-main:I3 --json")
+    p.add_argument("--n", type=int, required=True, help="number of robots (>= 2)")
+    p.add_argument("--claim", action="append", metavar="ID", help="claim to check (repeatable; default: all). "
+                   "IDs: " + ", ".join(claim_ids()))
+    p.add_argument("--timeout", type=float, default=60.0, metavar="SECONDS", help="solver time per claim (default 60)")
+    p.add_argument("--smt2", metavar="DIR", help="also write every query as SMT-LIB2 into DIR")
+    p.add_argument("--json", action="store_true", help="print a JSON list")
+    return p
+
+
+def _witness_text(w) -> str:
+    if not w:
+        return ""
+    text = f" ticks={w['ticks']} positions={w['positions']} fractions=[{', '.join(w['fractions'])}]"
+    mv = w.get("moves") or {}
+    if mv.get("movers"):
+        text += " moves=" + "; ".join(
+            f"robot@{d['from']}->{d['to']} ({'cw' if d['direction'] > 0 else 'ccw'} {d['amount']}, target {d['target']})"
+            for d in mv["movers"])
+    return text
+
+
+def run(args, out, err) -> int:
+    if args.n < 2:
+        raise InputError(f"--n must be at least 2, got {args.n}")
+    if args.timeout <= 0:
+        raise InputError(f"--timeout must be positive, got {args.timeout}")
+    results = run_claims(args.n, args.claim, timeout=args.timeout, smt2_dir=args.smt2)
+    if args.json:
+        print(dumps([r.to_json() for r in results]), file=out)
+    else:
+        for r in results:
+            print(f"{r.id}  {r.verdict}  {r.seconds:.2f}s{_witness_text(r.witness)}  ({r.reason})", file=out)
+    return 0 if all(r.verdict.value == "PROVED" for r in results) else 1
