@@ -50,6 +50,10 @@ PINNED_SLOW = {
 }
 
 
+def ids(size):
+    return f"n{size[0]}_m{size[1]}"
+
+
 @lru_cache(maxsize=None)
 def classified(n, m):
     return tuple(classify(r) for r in all_rings(n, m))
@@ -65,13 +69,13 @@ def tally(cs):
     )
 
 
-@pytest.mark.parametrize("size", list(PINNED))
+@pytest.mark.parametrize("size", list(PINNED), ids=ids)
 def test_pinned_class_counts(size):
     assert tally(classified(*size)) == PINNED[size]
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("size", list(PINNED_SLOW))
+@pytest.mark.parametrize("size", list(PINNED_SLOW), ids=ids)
 def test_pinned_class_counts_slow(size):
     assert tally(classified(*size)) == PINNED_SLOW[size]
 
@@ -102,7 +106,7 @@ def brute_tally(n, m):
     )
 
 
-@pytest.mark.parametrize("size", [(3, 12), (4, 16), (5, 20), (6, 12)])
+@pytest.mark.parametrize("size", [(3, 12), (4, 16), (5, 20), (6, 12)], ids=ids)
 def test_pinned_counts_match_brute(size):
     assert brute_tally(*size) == PINNED[size]
 
@@ -131,7 +135,7 @@ def assert_agrees_with_brute(c):
         assert set(fr(c.invariant_optimal_polygons)) <= set(fr(b.invariant_optimal_polygons)), r
 
 
-@pytest.mark.parametrize("size", [(4, 16), (5, 20)])
+@pytest.mark.parametrize("size", [(4, 16), (5, 20)], ids=ids)
 def test_classify_agrees_with_brute_everywhere(size):
     """Every configuration of (4,16) and (5,20): classify == brute force, and
     D* (Result r-2) == the optimum over all rotations and all bijections."""

@@ -78,7 +78,7 @@ def test_export_command_writes_file(tmp_path):
     out = io.StringIO()
     assert main(["export-promela", "--ticks", "16", "0,1,3,5", "--rigid", "-o", str(path)], out, io.StringIO()) == 0
     text = path.read_text()
-    assert f"--rigid --algorithm paper" in text and f"-o {path}" in text.split("*/")[0]
+    assert "--rigid --algorithm paper" in text and f"-o {path}" in text.split("*/")[0]
     assert "SPIN should store 174 states" in out.getvalue()
     out = io.StringIO()
     assert main(["export-promela", "--ticks", "12", "0,1,5"], out, io.StringIO()) == 0
@@ -123,6 +123,15 @@ def test_every_start_n3_m12_agrees():
 def test_semantics_variants_agree(kw):
     bad, _ = _sweep(4, 16, starts=[(0, 1, 3, 5)], **kw)
     assert bad == {}
+
+
+@needs_spin
+@pytest.mark.parametrize("scheduler", ["async", "ssync"])
+def test_segment_agrees(scheduler):
+    c = crosscheck(build_model(12, (0, 1, 5), ExploreSettings(PAPER, domain="segment", scheduler=scheduler,
+                                                               reduction="none")))
+    assert c.agree, c.mismatches
+    assert "reaches_optimum" not in c.model.checks  # the explorer checks it on the circle only
 
 
 @needs_spin

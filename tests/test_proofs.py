@@ -1,0 +1,245 @@
+"""Pinned Z3 verdicts for n = 3, 4, 5; refutation witnesses re-checked in model/; agreement with enumeration."""
+
+from __future__ import annotations
+
+import functools
+import itertools
+from fractions import Fraction
+
+import pytest
+
+from model.algorithms.circle import plan
+from model.algorithms.options import resolve_options
+from model.algorithms.registry import get_algorithm
+from model.classes import classify
+from model.costs import anchored_cost, anchored_targets, brute_force_optimum, d_star, polygon_through
+from model.geometry import Ring, all_rings, arc_dist
+from model.symmetry import mirror_index, reflections, robots_on_line, rotation_classes
+from proofs import Verdict, claim_ids, run_claims
+
+OPT = resolve_options()
+ALG = get_algorithm("paper")
+P, R = "PROVED", "REFUTED"
+
+REFUTED_AT = {
+    3: set(),
+    4: {"r-02", "r-2", "lemma-8", "thm-main:I3", "thm-main:I6", "l-8"},
+    5: {"r-2"},
+}
+EXPECTED = {n: {cid: (R if cid in bad else P) for cid in claim_ids()} for n, bad in REFUTED_AT.items()}
+
+
+def _marks(n):
+    return [pytest.mark.slow] if n == 5 else []
+
+
+@functools.lru_cache(maxsize=None)
+def result(n, cid):
+    (r,) = run_claims(n, [cid], timeout=60)
+    return r
+
+
+def test_every_claim_is_pinned():
+    assert set(EXPECTED[3]) == set(claim_ids())
+    assert {"r-02", "r-02:exists", "r-2", "r-2:value", "l-5", "l-6", "obs-two-on-los", "obs-multi-los",
+            "lemma-extremal-rot", "obs-rot-no-unique", "lemma-8", "thm-main:I1", "thm-main:I2", "thm-main:I3",
+            "thm-main:I4", "thm-main:I5", "thm-main:I6", "r-1", "obs-endpoint-invariant", "l-3", "l-4",
+            "lem:n-robots", "l-8", "lem:rot-invariance"} <= set(claim_ids())
+
+
+# --- model/ re-check of a witness, written against model/ only ------------------------
+
+
+def _ring(w):
+    m = w["ticks"]
+    assert [Fraction(f) * m for f in w["fractions"]] == w["positions"]
+    return Ring(m, tuple(w["positions"]))
+
+
+def _check_assignment(cid, w):
+    ring = _ring(w)
+    m, n = ring.ticks, ring.n
+    pairs = w["detail"]["assignment"]
+    poly = sorted(t for _, t in pairs)
+    assert poly == sorted(w["detail"]["polygon"]) and len(set(poly)) == n
+    assert all((v - poly[0]) % (m // n) == 0 for v in poly)
+    assert sorted(x for x, _ in pairs) == list(ring.positions)
+    cost = sum(arc_dist(x, t, m) for x, t in pairs)
+    assert cost == d_star(ring) == brute_force_optimum(ring, grid=2)[0]
+    if cid == "r-02":
+        assert all(x != t for x, t in pairs)
+    else:
+        targets = tuple(dict(pairs)[x] for x in ring.positions)
+        assert targets not in {anchored_targets(ring, i) for i in range(n)}
+
+
+def _check_static(cid, w):
+    ring = _ring(w)
+    c = classify(ring)
+    if cid == "lemma-8":
+        assert c.lines_of_symmetry == 1 and not robots_on_line(ring, c.reflections[0])
+        assert c.invariant_optimal_polygons
+    elif cid in ("thm-main:I3", "thm-main:I6"):
+        assert c.cls == cid[-2:] and c.invariant_optimal_polygons
+    elif cid.startswith("thm-main:"):
+        assert c.cls == cid[-2:] and not c.invariant_optimal_polygons
+    elif cid == "obs-multi-los":
+        assert c.cls == "I5" and not c.uniform
+    elif cid == "lemma-extremal-rot":
+        assert c.cls == "I4" and len([k for k in rotation_classes(ring) if set(k) & set(c.extremal)]) > 1
+    elif cid == "obs-rot-no-unique":
+        assert c.cls == "I4" and len(c.extremal) == 1
+    elif cid == "l-5":
+        cc = c.reflections[0]
+        assert c.lines_of_symmetry == 1 and any(
+            anchored_cost(ring, i) != anchored_cost(ring, mirror_index(ring, cc, i)) for i in range(ring.n))
+    else:
+        pytest.fail(f"no model re-check written for {cid}")
+
+
+def _check_move(cid, w):
+    ring = _ring(w)
+    m = ring.ticks
+    P0 = plan(ring, OPT)
+    assert P0.polygon == polygon_through(ring, 0) and P0.routine == w["moves"]["routine"]
+    new = list(ring.positions)
+    for mv in w["moves"]["movers"]:
+        r = mv["robot"]
+        d = ALG.look_circle(ring, r, mv["frame"])
+        assert d is not None and d.target == mv["target"] and d.direction == mv["direction"]
+        assert 0 < mv["amount"] <= (d.direction * (d.target - ring.positions[r])) % m
+        new[r] = (ring.positions[r] + d.direction * mv["amount"]) % m
+    order = sorted(range(ring.n), key=lambda i: new[i])
+    if len(set(new)) < ring.n or order[order.index(0):] + order[:order.index(0)] != list(range(ring.n)):
+        return  # a collision is a violation
+    after = Ring(m, tuple(new))
+    assert plan(after, OPT).polygon != P0.polygon
+
+
+def recheck(cid, w):
+    if cid in ("r-02", "r-2"):
+        _check_assignment(cid, w)
+    elif cid in ("l-3", "l-8") or cid.startswith("lem:"):
+        _check_move(cid, w)
+    else:
+        _check_static(cid, w)
+
+
+@pytest.mark.parametrize("n,cid", [pytest.param(n, cid, marks=_marks(n)) for n in EXPECTED for cid in EXPECTED[n]])
+def test_pinned_verdict(n, cid):
+    r = result(n, cid)
+    assert r.verdict.value == EXPECTED[n][cid], r.reason
+    assert r.seconds < 60
+    if r.verdict is Verdict.REFUTED:
+        recheck(cid, r.witness)
+    else:
+        assert r.witness is None
+
+
+# --- agreement with an exhaustive tick enumeration in model/ ---------------------------
+
+
+def _static_violation(cid, ring, c):
+    """The claim fails at this start (model/ only)."""
+    on = robots_on_line(ring, c.reflections[0]) if c.lines_of_symmetry == 1 else ()
+    if cid == "obs-multi-los":
+        return c.cls == "I5" and not c.uniform
+    if cid == "lemma-extremal-rot":
+        return c.cls == "I4" and len([k for k in rotation_classes(ring) if set(k) & set(c.extremal)]) > 1
+    if cid == "obs-rot-no-unique":
+        return c.cls == "I4" and len(c.extremal) == 1
+    if cid == "lemma-8":
+        return c.lines_of_symmetry == 1 and not on and bool(c.invariant_optimal_polygons)
+    if cid in ("thm-main:I3", "thm-main:I6"):
+        return c.cls == cid[-2:] and bool(c.invariant_optimal_polygons)
+    if cid.startswith("thm-main:"):
+        return c.cls == cid[-2:] and not c.invariant_optimal_polygons
+    if cid == "l-6":
+        return c.lines_of_symmetry == 1 and len(c.extremal) == 1 and c.extremal[0] not in on
+    if cid == "l-5":
+        return c.lines_of_symmetry == 1 and any(
+            anchored_cost(ring, i) != anchored_cost(ring, mirror_index(ring, c.reflections[0], i)) for i in range(ring.n))
+    if cid.startswith("obs-two-on-los"):
+        if c.cls != "I2" or len(on) != 2:
+            return False
+        ok = set(on) <= set(c.extremal) and any({ring.positions[i] for i in on} <= set(p) for p in c.optimal_polygons)
+        return not ok or (cid == "obs-two-on-los" and len(c.optimal_polygons) > 1)
+    if cid in ("r-02", "r-2"):
+        return _assignment_violation(cid, ring)
+    raise AssertionError(cid)
+
+
+def _assignment_violation(cid, ring):
+    m, n = ring.ticks, ring.n
+    best = d_star(ring)
+    anchored = {anchored_targets(ring, i) for i in range(n)}
+    for k in range(2 * m // n):  # rotations on half ticks: every flat optimal stretch contains one
+        verts = [Fraction(k, 2) + s * Fraction(m, n) for s in range(n)]
+        for perm in itertools.permutations(verts):
+            if sum(arc_dist(x, v, m) for x, v in zip(ring.positions, perm)) != best:
+                continue
+            if cid == "r-02" and all(x != v for x, v in zip(ring.positions, perm)):
+                return True
+            if cid == "r-2" and tuple(v % m for v in perm) not in anchored:
+                return True
+    return False
+
+
+STATIC = ("obs-multi-los", "lemma-extremal-rot", "obs-rot-no-unique", "lemma-8", "thm-main:I1", "thm-main:I2",
+          "thm-main:I3", "thm-main:I4", "thm-main:I5", "thm-main:I6", "l-5", "l-6", "obs-two-on-los",
+          "obs-two-on-los:weak")
+TICKS = {3: 36, 4: 24, 5: 30}
+ASSIGNMENT_TICKS = {3: 18, 4: 12, 5: 10}
+
+
+@functools.lru_cache(maxsize=None)
+def classified(n, m):
+    return [(ring, classify(ring)) for ring in all_rings(n, m)]
+
+
+@pytest.mark.parametrize("n,cid", [pytest.param(n, cid, marks=_marks(n)) for n in TICKS for cid in STATIC])
+def test_static_claims_agree_with_enumeration(n, cid):
+    found = any(_static_violation(cid, ring, c) for ring, c in classified(n, TICKS[n]))
+    assert found == (EXPECTED[n][cid] == R)
+
+
+@pytest.mark.parametrize("n,cid", [pytest.param(n, cid, marks=_marks(n)) for n in TICKS for cid in ("r-02", "r-2")])
+def test_assignment_claims_agree_with_enumeration(n, cid):
+    m = ASSIGNMENT_TICKS[n]
+    found = any(_assignment_violation(cid, ring) for ring in all_rings(n, m))
+    assert found == (EXPECTED[n][cid] == R)
+
+
+def _one_move_violations(n, m):
+    """Claim ids among l-3, l-8, lem:n-robots(:pending) that some tick move violates."""
+    routine_claim = {"AsymU1dMinSumC": "l-3", "AsymM1dMinSumC": "l-8", "SymU1dMinSumC": "lem:n-robots",
+                     "RotSymM1dMinSumC": "lem:rot-invariance"}
+    out = set()
+    for ring in all_rings(n, m):
+        p = plan(ring, OPT)
+        if p.routine not in routine_claim:
+            continue
+        cid = routine_claim[p.routine]
+        movers = [(r, d) for r in range(n) for o in (1, -1) for d in [ALG.look_circle(ring, r, o)] if d]
+        groups = [[mv] for mv in movers]
+        if cid == "lem:n-robots":
+            mu = {r: mirror_index(ring, reflections(ring)[0], r) for r in range(n)}
+            groups = [[a, b] for a, b in itertools.combinations(movers, 2) if mu[a[0]] == b[0]]
+            groups += [[mv] for mv in movers]
+        for g in groups:
+            spans = [range(1, (d.direction * (d.target - ring.positions[r])) % m + 1) for r, d in g]
+            for amounts in itertools.product(*spans):
+                new = list(ring.positions)
+                for (r, d), a in zip(g, amounts):
+                    new[r] = (new[r] + d.direction * a) % m
+                label = cid + (":pending" if cid == "lem:n-robots" and len(g) == 1 else "")
+                if len(set(new)) < n or plan(Ring(m, tuple(new)), OPT).polygon != p.polygon:
+                    out.add(label)
+    return out
+
+
+@pytest.mark.parametrize("n", [pytest.param(n, marks=_marks(n)) for n in (3, 4, 5)])
+def test_one_move_claims_agree_with_enumeration(n):
+    found = _one_move_violations(n, {3: 24, 4: 24, 5: 20}[n])
+    for cid in ("l-3", "l-8", "lem:n-robots", "lem:n-robots:pending", "lem:rot-invariance"):
+        assert (cid in found) == (EXPECTED[n][cid] == R), cid
