@@ -14,11 +14,11 @@ from typing import Callable
 
 import z3
 
-from model.costs import anchored_targets
-from model.symmetry import robots_on_line, rotation_classes
+from model.costs import anchored_cost
+from model.symmetry import mirror_index, robots_on_line, rotation_classes
 from proofs import recheck as rc
-from proofs.encoding import (HALF, AnchoredRoutes, Bijection, Move, all_costs, assignment_start, exists_optimal, in_grid,
-                             not_optimal, num, plan_misses, start, value)
+from proofs.encoding import (HALF, AnchoredRoutes, Bijection, Move, assignment_start, exists_optimal, in_grid, not_optimal,
+                             num, plan_misses, start, value)
 
 
 @dataclass
@@ -32,10 +32,11 @@ class Query:
     cases: list
     extract: Callable[[int, z3.ModelRef], dict]
     recheck: Callable[[int, dict], tuple]
+    premise: list | None = None  # the claim's hypothesis alone: unsat means the claim holds vacuously
 
 
-def single(assertions, extract, recheck) -> "Query":
-    return Query([assertions], lambda case, m: extract(m), recheck)
+def single(assertions, extract, recheck, premise=None) -> "Query":
+    return Query([assertions], lambda case, m: extract(m), recheck, premise)
 
 
 @dataclass(frozen=True)
@@ -109,15 +110,6 @@ def _assignment_values(meta):
     return extract
 
 
-def _through_robots(S, cyclic=False):
-    """Costs of every bijection (or every cyclic shift) to every n-gon through a robot."""
-    n = S.n
-    if cyclic:
-        return [z3.Sum([A[j][(j - i + t) % n] for j in range(n)]) for i in range(n)
-                for A in [S.robot_poly_arcs(i)] for t in range(n)]
-    return [k for i in range(n) for k in all_costs(S.robot_poly_arcs(i))]
-
-
 @claim("r-02", "Every assignment of cost D* (the global optimum) fixes at least one robot.",
        "Literal reading. Rotation and bijection free (one case per bijection). 'Optimal' is encoded as cost <= "
        "min_i D_i, the global optimum by r-2:value (proved separately for the same n); witnesses are re-checked "
@@ -129,12 +121,10 @@ def r02(n):
     return Query(cases, _assignment_values(meta), lambda n_, v: rc.check_optimal_assignment(n_, v, "fixes"))
 
 
-@claim("r-02:exists", "Some optimal assignment fixes a robot: the optimum over all rotations and bijections equals "
-       "the optimum over n-gons through a robot (any bijection to them).",
-       "Rotation and bijection free on the left. The negation 'cheaper than every bijection onto every n-gon "
-       "through a robot' is relaxed to 'cheaper than every D_i' (D_i is one such bijection), which is sound for "
-       "PROVED; a witness is re-checked against all bijections in model/. The relaxed query is r-2:value's (the "
-       "brief's gloss 'global optimum == min_i D_i'), which is the stronger statement.")
+@claim("r-02:exists", "Some optimal assignment fixes a robot, read (as the brief does) as: the optimum over all "
+       "rotations and all bijections equals min_i D_i.",
+       "Exact for that reading: rotation and bijection free. It implies the weaker 'optimum = best assignment onto "
+       "an n-gon through a robot'. Same query as r-2:value.")
 def r02_exists(n):
     cases, meta = _assignment_cases(n, lambda S, cost, fixed, perm: [cost < d for d in S.D])
     return Query(cases, _assignment_values(meta), lambda n_, v: rc.check_cheaper(n_, v, "through"))
@@ -165,7 +155,7 @@ def r2_value(n):
 # --- static symmetry lemmas --------------------------------------------------------
 
 
-def _static(S, cons, test, extra=None):
+def _static(S, test, extra=None):
     def extract(m):
         out = {"x": _xs(S, m)}
         for k, e in (extra or {}).items():
@@ -182,12 +172,10 @@ def l5(n):
     def test(ring, c):
         if c.lines_of_symmetry != 1:
             return None
-        from model.costs import anchored_cost
-        from model.symmetry import mirror_index
         bad_i = [i for i in range(n) if anchored_cost(ring, i) != anchored_cost(ring, mirror_index(ring, c.reflections[0], i))]
         return f"robots {bad_i} and their mirror images have different anchored costs" if bad_i else None
 
-    return single(cons + [S.lines == 1, bad], *_static(S, cons, test))
+    return single(cons + [S.lines == 1, bad], *_static(S, test), cons + [S.lines == 1])
 
 
 @claim("l-6", "With a single line of symmetry and a unique extremal robot, that robot is on the line.",
@@ -195,18 +183,19 @@ def l5(n):
 def l6(n):
     S, cons = start(n)
     bad = z3.Or([z3.And(S.refl(k), S.unique_ext(f)) for k in range(n) for f in range(n) if not S.on_line(f, k)])
+    premise = cons + [S.lines == 1, z3.Or([S.unique_ext(f) for f in range(n)])]
 
     def test(ring, c):
         if c.lines_of_symmetry == 1 and len(c.extremal) == 1 and c.extremal[0] not in robots_on_line(ring, c.reflections[0]):
             return "the unique extremal robot is off the line"
         return None
 
-    return single(cons + [S.lines == 1, bad], *_static(S, cons, test))
+    return single(cons + [S.lines == 1, bad], *_static(S, test), premise)
 
 
 def _two_on_los(n, strong):
     S, cons = start(n)
-    parts = []
+    parts, two = [], []
     for k in range(n):
         on = [i for i in range(n) if S.on_line(i, k)]
         if len(on) != 2:
@@ -216,6 +205,7 @@ def _two_on_los(n, strong):
         if strong:
             good += [z3.Implies(S.ext(f), S.on_poly(f, S.p[a], 0, 1)) for f in range(n)]
         parts.append(z3.And(S.refl(k), z3.Not(z3.And(good))))
+        two.append(S.refl(k))
 
     def test(ring, c):
         if c.cls != "I2":
@@ -230,7 +220,7 @@ def _two_on_los(n, strong):
             return f"both are extremal, but there are {len(c.optimal_polygons)} optimal polygons"
         return None
 
-    return single(cons + [S.classes["I2"], z3.Or(parts)], *_static(S, cons, test))
+    return single(cons + [S.classes["I2"], z3.Or(parts)], *_static(S, test), cons + [S.classes["I2"], z3.Or(two)])
 
 
 @claim("obs-two-on-los", "In I2, if the single line meets two robots, both are extremal and lie on the same, unique, "
@@ -252,7 +242,7 @@ def obs_multi_los(n):
     def test(ring, c):
         return "an I5 start that is not uniform" if c.cls == "I5" and not c.uniform else None
 
-    return single(cons + [S.classes["I5"], z3.Not(S.uniform)], *_static(S, cons, test))
+    return single(cons + [S.classes["I5"], z3.Not(S.uniform)], *_static(S, test), cons + [S.classes["I5"]])
 
 
 @claim("lemma-extremal-rot", "In I4 all extremal robots lie in one rotational equivalence class.", "Exact.")
@@ -266,7 +256,7 @@ def lemma_extremal_rot(n):
         classes = [cl for cl in rotation_classes(ring) if set(cl) & set(c.extremal)]
         return f"extremal robots in {len(classes)} rotational classes" if len(classes) > 1 else None
 
-    return single(cons + [S.classes["I4"], bad], *_static(S, cons, test))
+    return single(cons + [S.classes["I4"], bad], *_static(S, test), cons + [S.classes["I4"]])
 
 
 @claim("obs-rot-no-unique", "In I4 the optimal assignment is not unique.",
@@ -278,7 +268,8 @@ def obs_rot_no_unique(n):
     def test(ring, c):
         return "an I4 start with a single extremal robot" if c.cls == "I4" and len(c.extremal) == 1 else None
 
-    return single(cons + [S.classes["I4"], z3.Or([S.unique_ext(e) for e in range(n)])], *_static(S, cons, test))
+    return single(cons + [S.classes["I4"], z3.Or([S.unique_ext(e) for e in range(n)])], *_static(S, test),
+                  cons + [S.classes["I4"]])
 
 
 def _invariant_optimal(S):
@@ -302,7 +293,8 @@ def lemma8(n):
             return f"single line through no robot, yet optimal invariant polygon(s) {c.invariant_optimal_polygons}"
         return None
 
-    return single(cons + [S.lines == 1, empty, inv], *_static(S, cons, test, {"theta": theta}))
+    return single(cons + [S.lines == 1, empty, inv], *_static(S, test, {"theta": theta}),
+                  cons + [S.lines == 1, empty])
 
 
 def _unsolvable(cls):
@@ -316,7 +308,7 @@ def _unsolvable(cls):
                         f"symmetry group: the symmetric-execution argument does not apply")
             return None
 
-        return single(cons + [S.classes[cls], inv], *_static(S, cons, test, {"theta": theta}))
+        return single(cons + [S.classes[cls], inv], *_static(S, test, {"theta": theta}), cons + [S.classes[cls]])
     return build
 
 
@@ -335,7 +327,7 @@ def _solvable(cls):
             return f"an {cls} start with no optimal polygon invariant under its symmetry group" if (
                 c.cls == cls and not c.invariant_optimal_polygons) else None
 
-        return single(cons + [S.classes[cls]] + none, *_static(S, cons, test))
+        return single(cons + [S.classes[cls]] + none, *_static(S, test), cons + [S.classes[cls]])
     return build
 
 
@@ -371,15 +363,19 @@ def _absv(e):
 
 
 @claim("r-1", "On [0, 1] the order-preserving assignment to (2i-1)/(2n) is optimal among all bijections.",
-       "Distinct positions, all n! bijections (Boolean permutation matrix).")
+       "Distinct positions; one case per non-identity bijection (a bijection and its mirror image under "
+       "y -> 1 - y are one case).")
 def r1(n):
     y, cons = _segment_vars(n)
-    t = [num(Fraction(2 * s + 1, 2 * n)) for s in range(n)]
-    B = Bijection(n, "pi")
-    ident = z3.Sum([_absv(y[j] - t[j]) for j in range(n)])
-    other = B.cost([[_absv(y[j] - t[s]) for s in range(n)] for j in range(n)])
-    extract = lambda m: {"y": [value(m, v) for v in y]}
-    return single(cons + B.constraints() + [other < ident], extract, lambda n_, v: rc.check_segment(n_, v, "r-1"))
+    t = [Fraction(2 * s + 1, 2 * n) for s in range(n)]
+    dist = [[_absv(y[j] - t[s]) for s in range(n)] for j in range(n)]
+    ident = z3.Sum([dist[j][j] for j in range(n)])
+    cases = []
+    for perm in permutations(range(n)):
+        mirror = tuple(n - 1 - perm[n - 1 - j] for j in range(n))
+        if perm != tuple(range(n)) and perm <= mirror:
+            cases.append(cons + [z3.Sum([dist[j][perm[j]] for j in range(n)]) < ident])
+    return Query(cases, lambda case, m: {"y": [value(m, v) for v in y]}, lambda n_, v: rc.check_segment(n_, v, "r-1"))
 
 
 @claim("obs-endpoint-invariant", "Ordering the robots from endpoint a or from endpoint b gives the same assignment.",
@@ -406,14 +402,16 @@ _MOVE_SCOPE = (
     "selected in its own frame and moves 0 < a <= its d_arc{zero}. Violation: the movers collide/pass each other, or "
     "plan() of the new configuration fixes no polygon (I3/I5/I6 stop) or a polygon other than the start's. In the "
     "new configuration the polygon choice is frame independent (I1: views distinct; I4: equal views only within a "
-    "rotational class; I2: the on-line extremal robots are antipodal).")
+    "rotational class; I2: the on-line extremal robots are antipodal). Simplifications: a single move from the "
+    "start, with no stale snapshots other than the pending variants; only the named movers move (not, say, two "
+    "different robots that are each selected in a different frame).")
 
 
-def _dynamic(n, start_cond, movers_of, routine, exclude_ext=False, allow_zero=False, arrive=False, kind="polygon"):
+def _dynamic(n, start_cond, movers_of, routine, exclude_ext=False, arrive=False, kind="polygon"):
     S, cons = start(n)
     routes = AnchoredRoutes(S, 0, exclude_ext)
     mv, extra = movers_of(S)
-    M = Move(routes, mv, allow_zero=allow_zero, arrive=arrive)
+    M = Move(routes, mv, arrive=arrive)
     A = M.after
     if kind == "l-4":
         bad = []
@@ -424,12 +422,12 @@ def _dynamic(n, start_cond, movers_of, routine, exclude_ext=False, allow_zero=Fa
         violation = z3.Or(bad)
     else:
         violation = z3.Or(z3.Not(A.ordered()), z3.And(A.ordered(), plan_misses(A, num(0), 0, 0)))
-    f = cons + start_cond(S) + extra + M.constraints + [violation]
+    premise = cons + start_cond(S) + extra + M.constraints
 
     def extract(m):
         return {"x": _xs(S, m), "movers": M.extract(m)}
 
-    return single(f, extract, lambda n_, v: rc.check_move(n_, v, routine, kind))
+    return single(premise + [violation], extract, lambda n_, v: rc.check_move(n_, v, routine, kind), premise)
 
 
 def _one_mover(S):
@@ -438,6 +436,7 @@ def _one_mover(S):
 
 
 def _pair(pending):
+    """The start has robot 0 on the line (reflection type 0), so mirror images are r and -r mod n."""
     def movers(S):
         n = S.n
         mv = [z3.Bool(f"m{r}") for r in range(n)]

@@ -10,7 +10,9 @@ Conventions (every claim uses exactly these):
   ``mod`` and no case split.  A start configuration is normalised by rotation
   only: ``p_0 = 0`` (every configuration has a rotated copy with a robot at 0;
   every notion here is rotation invariant).  Reflection normalisation is not
-  used.  A move along a free path keeps the cyclic order, so a moved
+  used for configurations.  (Claims about assignments over all rotations use
+  ``assignment_start`` instead: polygon fixed at {s/n}, robots free, see
+  there.)  A move along a free path keeps the cyclic order, so a moved
   configuration is again a ``Config`` with the same robot indices (its
   ``ordered()`` is asserted or tested, never assumed).
 * d_arc of two points whose difference is d is the distance from d to the
@@ -374,11 +376,12 @@ class Move:
     """Movers (Bools), their frames, and amounts; the configuration after they all stop.
 
     Each mover r: selected by ``routes`` in its own frame o_r, moves along its
-    route by 0 < a_r <= d_arc (``allow_zero``: 0 <= a_r, i.e. it may not have
-    moved yet).  Non-movers stay.  Amounts of different movers are independent.
+    route by 0 < a_r <= d_arc (``arrive``: a_r = d_arc).  Non-movers stay.
+    Amounts of different movers are independent.  Which robots move (one, a
+    mirror pair, a rotational class, or part of one) is the caller's ``movers``.
     """
 
-    def __init__(self, routes: AnchoredRoutes, movers, name="mv", allow_zero=False, arrive=False):
+    def __init__(self, routes: AnchoredRoutes, movers, name="mv", arrive=False):
         c, n = routes.c, routes.c.n
         self.routes, self.movers = routes, list(movers)
         self.frame = [z3.Bool(f"{name}_o{r}") for r in range(n)]
@@ -387,9 +390,8 @@ class Move:
         self.constraints = []
         for r in range(n):
             a, d = self.amount[r], routes.dist[r]
-            lo = a >= 0 if allow_zero else a > 0
             self.constraints.append(z3.Implies(self.movers[r], z3.And(
-                routes.selected(r, self.frame[r]), lo, (a == d) if arrive else (a <= d))))
+                routes.selected(r, self.frame[r]), a > 0, (a == d) if arrive else (a <= d))))
         new = [c.p[r] + z3.If(self.movers[r], z3.If(self.dir_plus[r], self.amount[r], -self.amount[r]), 0)
                for r in range(n)]
         self.after = Config(new, c.lo - HALF, c.hi + HALF)
@@ -430,9 +432,10 @@ def plan_misses(c: Config, v, vlo, vhi) -> z3.BoolRef:
 def assignment_start(n: int, perm, name: str = "x"):
     """Normalisation for claims about assignments over ALL rotations and bijections.
 
-    Rotate so that the polygon is {s/n} and relabel cyclically so that robot 0
-    goes to vertex 0 (any robot goes somewhere; rotating by a multiple of 1/n
-    keeps the polygon): p_0 in [-1/2, 1/2), p_0 < ... < p_{n-1} < p_0 + 1.  The
+    Relabel cyclically so that robot 0 is one of the robots closest to its
+    target, then rotate so that this target is 0 and the polygon is {s/n}:
+    p_0 in [-1/2, 1/2), p_0 < ... < p_{n-1} < p_0 + 1, |p_0| <= every robot's
+    distance to its target.  The
     bijection ``perm`` (perm[0] == 0) is a Python tuple: the caller enumerates
     all (n-1)! of them.  Returns (config, constraints, cost, fixed) where
     fixed[j] says robot j already sits on its vertex.
@@ -446,6 +449,8 @@ def assignment_start(n: int, perm, name: str = "x"):
         lo, hi = (-HALF, HALF) if j == 0 else (Fraction(s, n) - Fraction(3, 2), Fraction(s, n) + HALF)
         cost.append(arc(d, lo, hi))
         fixed.append(in_grid(d, lo, hi, 1))
+    # Robot 0 is (WLOG, by the choice of labels) one that is closest to its target.
+    cons += [cost[0] <= k for k in cost[1:]]
     return c, cons, z3.Sum(cost), fixed
 
 

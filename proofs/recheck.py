@@ -20,7 +20,6 @@ from model.costs import (anchored_cost, anchored_targets, brute_force_optimum, b
                          polygon_through)
 from model.geometry import Ring, Segment, arc_dist
 from model.segment import assignment, assignment_from_b, brute_force_cost, cost
-from model.symmetry import reflections, robots_on_line, rotation_classes
 
 OPT = resolve_options()
 
@@ -179,11 +178,3 @@ def check_move(n, vals, routine, kind="polygon"):
     what = "stops (no polygon)" if not p1.polygon else f"fixes polygon {list(p1.polygon)}"
     return w, None, (f"after the move the configuration is {moves['class_after']} and the algorithm "
                      f"({p1.routine}) {what} instead of {list(P)}")
-
-
-def rot_classes_of(ring, idx):
-    return {i for c in rotation_classes(ring) if set(idx) & set(c) for i in c}
-
-
-__all__ = ["check_optimal_assignment", "check_cheaper", "check_class", "check_segment", "check_move", "fr",
-           "reflections", "robots_on_line", "rotation_classes"]

@@ -5,51 +5,89 @@ from __future__ import annotations
 import os
 import time
 from fractions import Fraction
+from math import lcm
 
 import z3
 
 from model.errors import InputError
 from proofs.verdict import ClaimResult, Verdict
 
-# A witness on a small grid is easier to read and cheaper to re-check: each real
-# variable in turn is pinned to the nearest multiple of 1/(g*n) for a small g
-# that keeps the assertions satisfiable (each try briefly), else to its value.
-GRIDS = (1, 2, 4, 6, 12, 24)
-TRY_MS = 1000
+# A witness on a small grid is easier to read and cheaper to re-check.  Z3's
+# first model usually is one; otherwise the real variables are constrained to
+# multiples of 1/(g*n) for a small g (a brief mixed-integer query each), and
+# failing that pinned one at a time to a nearby grid point.
+GRIDS = (1, 2, 3, 4, 6, 12, 24)
+NICE_TICKS = 4
 
 
 def _real_vars(model: z3.ModelRef):
     return sorted((d() for d in model.decls() if d.arity() == 0 and d.range() == z3.RealSort()), key=str)
 
 
-def _nicer_model(solver: z3.Solver, model: z3.ModelRef, n: int, budget: float):
-    deadline = time.perf_counter() + budget
+def _val(model, x) -> Fraction:
+    q = model.eval(x, model_completion=True)
+    return Fraction(q.numerator_as_long(), q.denominator_as_long())
+
+
+def _ticks(model, n) -> int:
+    return lcm(n, *(_val(model, x).denominator for x in _real_vars(model)))
+
+
+def _rv(q: Fraction):
+    return z3.RealVal(f"{q.numerator}/{q.denominator}")
+
+
+def _check(solver, extra, seconds):
     solver.push()
-    try:
-        for x in _real_vars(model):
-            q = model.eval(x, model_completion=True)
-            q = Fraction(q.numerator_as_long(), q.denominator_as_long())
-            tries = []
-            for g in GRIDS:
-                c = Fraction(round(q * g * n), g * n)
-                if c not in tries:
-                    tries.append(c)
-            for c in tries + [q]:
-                left = deadline - time.perf_counter()
-                if left <= 0 and c != q:
-                    continue
-                solver.push()
-                solver.add(x == z3.RealVal(f"{c.numerator}/{c.denominator}"))
-                solver.set("timeout", max(1, int(min(TRY_MS / 1000, max(left, 0.05)) * 1000)))
-                if solver.check() == z3.sat:
-                    model = solver.model()
-                    solver.pop()
-                    solver.add(x == z3.RealVal(f"{c.numerator}/{c.denominator}"))
-                    break
-                solver.pop()
+    solver.add(extra)
+    solver.set("timeout", max(1, int(seconds * 1000)))
+    r = solver.check()
+    m = solver.model() if r == z3.sat else None
+    solver.pop()
+    return m
+
+
+def _on_grid(solver, model, n, deadline):
+    xs = _real_vars(model)
+    for g in GRIDS:
+        left = deadline - time.perf_counter()
+        if left <= 0.2:
+            return None
+        den = g * n
+        m = _check(solver, [x * den == z3.ToReal(z3.Int(f"__grid_{i}")) for i, x in enumerate(xs)], min(8.0, left))
+        if m is not None:
+            return m
+    return None
+
+
+def _pinned(solver, model, n, deadline):
+    fixed = []
+    for x in _real_vars(model):
+        q = _val(model, x)
+        tries = list(dict.fromkeys(Fraction(round(q * g * n), g * n) for g in GRIDS))
+        for c in tries:
+            left = deadline - time.perf_counter()
+            if left <= 0.05:
+                break
+            m = _check(solver, fixed + [x == _rv(c)], min(1.0, left))
+            if m is not None:
+                model, q = m, c
+                break
+        fixed.append(x == _rv(q))
+    return model
+
+
+def _nicer_model(solver: z3.Solver, model: z3.ModelRef, n: int, budget: float):
+    if _ticks(model, n) <= NICE_TICKS * n:
         return model
-    finally:
-        solver.pop()
+    deadline = time.perf_counter() + budget
+    best = model
+    for candidate in (_on_grid(solver, model, n, deadline), _pinned(solver, model, n, deadline)):
+        if candidate is not None and _ticks(candidate, n) < _ticks(best, n):
+            best = candidate
+        if _ticks(best, n) <= NICE_TICKS * n:
+            break
+    return best
 
 
 def _add_stats(acc: dict, solver: z3.Solver) -> None:
@@ -100,7 +138,7 @@ def run_claim(claim_id: str, n: int, timeout: float = 60, smt2_dir: str | None =
         if res != z3.sat:
             return ClaimResult(claim_id, n, Verdict.UNKNOWN, time.perf_counter() - t0, None,
                                f"solver: {solver.reason_unknown()} (case {idx + 1} of {len(q.cases)})", stats)
-        budget = max(0.0, min(12.0, timeout - (time.perf_counter() - t0)))
+        budget = max(0.0, min(30.0, timeout - (time.perf_counter() - t0) - 5))
         values = q.extract(idx, _nicer_model(solver, solver.model(), n, budget))
         witness, failure, description = q.recheck(n, values)
         secs = time.perf_counter() - t0
@@ -108,8 +146,23 @@ def run_claim(claim_id: str, n: int, timeout: float = 60, smt2_dir: str | None =
             return ClaimResult(claim_id, n, Verdict.UNKNOWN, secs, witness,
                                f"witness failed model re-check: {failure}", stats)
         return ClaimResult(claim_id, n, Verdict.REFUTED, secs, witness, description, stats)
-    return ClaimResult(claim_id, n, Verdict.PROVED, time.perf_counter() - t0, None,
-                       "negation unsat" + (f" in all {len(q.cases)} cases" if len(q.cases) > 1 else ""), stats)
+    reason = "negation unsat" + (f" in all {len(q.cases)} cases" if len(q.cases) > 1 else "")
+    if q.premise is not None:
+        vac = _vacuous(q.premise, min(10.0, max(1.0, timeout - (time.perf_counter() - t0))))
+        stats["vacuous"] = vac
+        if vac:
+            reason += "; vacuous: no configuration satisfies the hypothesis"
+        elif vac is None:
+            reason += "; could not decide whether the hypothesis is satisfiable"
+    return ClaimResult(claim_id, n, Verdict.PROVED, time.perf_counter() - t0, None, reason, stats)
+
+
+def _vacuous(premise, seconds) -> bool | None:
+    s = z3.Solver()
+    s.set("timeout", int(seconds * 1000))
+    s.add(premise)
+    r = s.check()
+    return None if r == z3.unknown else r == z3.unsat
 
 
 def run_claims(n: int, claim_ids=None, timeout: float = 60, smt2_dir: str | None = None) -> list[ClaimResult]:

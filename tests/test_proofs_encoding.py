@@ -21,7 +21,15 @@ from proofs.encoding import AnchoredRoutes, Config, arc, not_optimal, num, plan_
 
 OPT = resolve_options()
 ALG = get_algorithm("paper")
-SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+FAST = dict(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+SLOW = dict(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+
+def fast_and_slow(body):
+    """Two tests from one body: a quick one (n <= 5) and a thorough @slow one (n <= 6)."""
+    fast = settings(**FAST)(given(rings((3, 4, 5)), st.data())(body))
+    slow = pytest.mark.slow(settings(**SLOW)(given(rings((3, 4, 5, 6)), st.data())(body)))
+    return fast, slow
 
 
 def ev(e):
@@ -35,7 +43,7 @@ def ev(e):
 
 
 @st.composite
-def rings(draw, ns=(3, 4, 5, 6)):
+def rings(draw, ns):
     n = draw(st.sampled_from(ns))
     m = n * draw(st.integers(2, 8))
     rest = draw(st.lists(st.integers(1, m - 1), min_size=n - 1, max_size=n - 1, unique=True))
@@ -52,9 +60,7 @@ def test_arc_is_distance_to_nearest_integer(d, slack):
     assert ev(arc(num(d), lo, hi)) == arc_dist(d, 0, 1)
 
 
-@SETTINGS
-@given(rings())
-def test_costs_symmetry_classes_views(ring):
+def costs_symmetry_classes_views(ring, data):
     c, n, m = config(ring), ring.n, ring.ticks
     assert [ev(d) for d in c.D] == [Fraction(anchored_cost(ring, i), m) for i in range(n)]
     assert ev(c.Dstar) == Fraction(d_star(ring), m)
@@ -69,9 +75,7 @@ def test_costs_symmetry_classes_views(ring):
             assert ev(c.view_le(i, j)) == (view(ring, i) <= view(ring, j))
 
 
-@SETTINGS
-@given(rings(), st.data())
-def test_polygons(ring, data):
+def polygons(ring, data):
     c, n, m = config(ring), ring.n, ring.ticks
     v = data.draw(st.integers(0, m - 1))
     vf = Fraction(v, m)
@@ -89,9 +93,7 @@ def test_polygons(ring, data):
         assert ev(c.on_poly(j, num(vf), vf, vf)) == (ring.positions[j] in poly)
 
 
-@SETTINGS
-@given(rings(), st.data())
-def test_plan_polygon_and_selection(ring, data):
+def plan_polygon_and_selection(ring, data):
     n, m = ring.n, ring.ticks
     p = plan(ring, OPT)
     # plan_misses against an arbitrary robot's n-gon
@@ -115,6 +117,11 @@ def test_plan_polygon_and_selection(ring, data):
                 assert ev(routes.plus(r, z3.BoolVal(o == 1))) == (d.direction == 1)
                 assert Fraction(d.target, m) == ev(routes.target(r)) % 1
                 assert ev(routes.dist[r]) == Fraction(arc_dist(r0.positions[r], d.target, m), m)
+
+
+test_costs_symmetry_classes_views, test_costs_symmetry_classes_views_slow = fast_and_slow(costs_symmetry_classes_views)
+test_polygons, test_polygons_slow = fast_and_slow(polygons)
+test_plan_polygon_and_selection, test_plan_polygon_and_selection_slow = fast_and_slow(plan_polygon_and_selection)
 
 
 @pytest.mark.parametrize("n", [3, 4, 5, 6])

@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 
 from model.errors import InputError
-from proofs import claim_ids, run_claims
 from verify.jsonout import dumps
 
 
@@ -15,9 +14,10 @@ def add_parser(sub) -> argparse.ArgumentParser:
         description="For each claim, Z3 searches real positions for a counterexample: PROVED when there is none, "
                     "REFUTED with a witness re-checked in the exact model, UNKNOWN on timeout.",
         epilog="example: verify prove --n 4 --claim thm-main:I3 --json")
-    p.add_argument("--n", type=int, required=True, help="number of robots (>= 2)")
-    p.add_argument("--claim", action="append", metavar="ID", help="claim to check (repeatable; default: all). "
-                   "IDs: " + ", ".join(claim_ids()))
+    p.add_argument("--n", type=int, help="number of robots (>= 2)")
+    p.add_argument("--claim", action="append", metavar="ID",
+                   help="claim to check (repeatable; default: all; --list shows the IDs)")
+    p.add_argument("--list", action="store_true", help="list the claims with their statements and scopes, and exit")
     p.add_argument("--timeout", type=float, default=60.0, metavar="SECONDS", help="solver time per claim (default 60)")
     p.add_argument("--smt2", metavar="DIR", help="also write every query as SMT-LIB2 into DIR")
     p.add_argument("--json", action="store_true", help="print a JSON list")
@@ -37,6 +37,15 @@ def _witness_text(w) -> str:
 
 
 def run(args, out, err) -> int:
+    from proofs import run_claims  # z3 is imported only when proving
+
+    if args.list:
+        from proofs.claims import CLAIMS
+        for c in CLAIMS.values():
+            print(f"{c.id}: {c.statement}\n    scope: {c.scope}", file=out)
+        return 0
+    if args.n is None:
+        raise InputError("--n is required (the number of robots)")
     if args.n < 2:
         raise InputError(f"--n must be at least 2, got {args.n}")
     if args.timeout <= 0:
