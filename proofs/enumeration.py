@@ -13,35 +13,46 @@ from fractions import Fraction
 from model.algorithms.circle import plan
 from model.algorithms.options import resolve_options
 from model.classes import Classification
-from model.costs import anchored_cost, anchored_costs, anchored_targets, brute_matching_cost, matching_cost, polygon_through
+from model.costs import anchored_cost, anchored_costs, anchored_targets, polygon_through
 from model.geometry import Ring, Segment
 from model.segment import assignment, assignment_from_b, brute_force_cost, cost
 from model.symmetry import mirror_index, robots_on_line, rotation_classes
 
 
-def _optimal_rotations_half_grid(ring: Ring, best) -> list[Fraction]:
-    """Rotations theta (half-tick grid) whose cheapest matching costs ``best``.
+def _half_grid_costs(ring: Ring) -> list[tuple[Fraction, int]]:
+    """(theta, 2 x cheapest matching cost) for every half-tick rotation theta of the n-gon.
 
-    The cost is piecewise linear in theta with breakpoints on half ticks, so
-    a flat optimal stretch always contains half-tick rotations.
+    Computed in doubled integer coordinates (exact, and far cheaper than
+    Fractions).  The cost is piecewise linear in theta with breakpoints on
+    half ticks, so a flat optimal stretch always contains half-tick rotations.
+    The cheapest matching keeps the cyclic order (``model.costs.matching_cost``;
+    the tests check it against all n! bijections).
     """
     m, n = ring.ticks, ring.n
+    mm, side2 = 2 * m, 2 * m // n
+    ps = [2 * x for x in ring.positions]
     out = []
-    cost_fn = brute_matching_cost if n <= 5 else matching_cost
-    for k in range(2 * m // n):
-        theta = Fraction(k, 2)
-        verts = [theta + j * Fraction(m, n) for j in range(n)]
-        if cost_fn(ring.positions, verts, m) == best:
-            out.append(theta)
+    for k in range(side2):
+        vs = sorted((k + j * side2) % mm for j in range(n))
+        best = None
+        for s in range(n):
+            c = 0
+            for j in range(n):
+                d = (vs[(j + s) % n] - ps[j]) % mm
+                c += d if d <= mm - d else mm - d
+            if best is None or c < best:
+                best = c
+        out.append((Fraction(k, 2), best))
     return out
 
 
 def r02_literal(c: Classification):
     """Result r-02 as written: every optimal assignment leaves some robot where it is."""
     ring = c.ring
-    m, n = ring.ticks, ring.n
     pos = set(ring.positions)
-    for theta in _optimal_rotations_half_grid(ring, c.d_star):
+    for theta, cost2 in _half_grid_costs(ring):
+        if cost2 != 2 * c.d_star:
+            continue
         verts = polygon_through(ring, theta)
         if not any(v in pos for v in verts):
             return {"text": f"the polygon at rotation {theta} ticks costs D* = {c.d_star} and no robot is on it",
@@ -51,13 +62,9 @@ def r02_literal(c: Classification):
 
 def r02_exists(c: Classification):
     """r-02 (some optimal assignment fixes a robot), i.e. the global optimum equals min_i D_{r_i}."""
-    ring = c.ring
-    m, n = ring.ticks, ring.n
-    cost_fn = brute_matching_cost if n <= 5 else matching_cost
-    best = min(cost_fn(ring.positions, [Fraction(k, 2) + j * Fraction(m, n) for j in range(n)], m)
-               for k in range(2 * m // n))
-    if best < c.d_star:
-        return {"text": f"a polygon off the robots costs {best} < min D_r = {c.d_star}"}
+    best2 = min(cost2 for _, cost2 in _half_grid_costs(c.ring))
+    if best2 < 2 * c.d_star:
+        return {"text": f"a polygon off the robots costs {Fraction(best2, 2)} < min D_r = {c.d_star}"}
     return None
 
 

@@ -57,18 +57,34 @@ class CheckResult:
         return {k: out[k] for k in order if k in out}
 
 
-def _z3_job(n, timeout):
+# r-02:exists is encoded as the very same query as r-2:value (global optimum
+# == min_i D_r_i), so the check runs it once and reports it under both ids.
+Z3_ALIASES = {"r-02:exists": "r-2:value"}
+# Slowest first, so two workers finish together (times at n = 5, 6).
+Z3_ORDER = ("r-2:value", "r-02", "thm-main:I3", "l-8", "thm-main:I2", "lemma-8", "thm-main:I5", "thm-main:I1",
+            "r-2", "l-3", "thm-main:I4", "lem:n-robots", "l-4", "thm-main:I6", "r-1")
+
+
+def _z3_claim(cid, n, timeout):
     from proofs import run_claims
 
-    return run_claims(n, None, timeout=timeout)
+    return run_claims(n, [cid], timeout=timeout)[0]
+
+
+def _z3_ids() -> list[str]:
+    ids = [c.id for c in CLAIMS if c.z3 and c.id not in Z3_ALIASES]
+    rank = {cid: k for k, cid in enumerate(Z3_ORDER)}
+    return sorted(ids, key=lambda cid: rank.get(cid, len(rank)))
 
 
 def run_check(n: int, ticks: int, segment_length: int, settings: ExploreSettings, *, jobs: int = 1,
               proofs: bool = True, timeout: float = 60.0, progress=None, mapper_factory=None) -> CheckResult:
     res = CheckResult(n, ticks, segment_length, settings)
     t0 = time.perf_counter()
-    pool = ProcessPoolExecutor(max_workers=1) if proofs else None
-    z3_future = pool.submit(_z3_job, n, timeout) if pool else None
+    # The solver runs in worker processes while this one explores: two by
+    # default, since the exploration itself is mostly the faster part.
+    pool = ProcessPoolExecutor(max_workers=max(2, jobs)) if proofs else None
+    z3_futures = [pool.submit(_z3_claim, cid, n, timeout) for cid in _z3_ids()] if pool else []
     try:
         for ring in all_rings(n, ticks):
             res.classifications[ring.positions] = classify(ring)
@@ -93,10 +109,10 @@ def run_check(n: int, ticks: int, segment_length: int, settings: ExploreSettings
             res.segment = sweep("segment", segment_length, "segment")
             res.seconds["explore_segment"] = time.perf_counter() - t1
             res.interrupted = res.segment.interrupted
-        if z3_future is not None and not res.interrupted:
+        if z3_futures and not res.interrupted:
             t1 = time.perf_counter()
             try:
-                res.z3 = z3_future.result()
+                res.z3 = [f.result() for f in z3_futures]
             except Exception as e:  # a crashed solver process must not hide the other results
                 res.z3_error = f"{type(e).__name__}: {e}"
             res.seconds["z3_wait"] = time.perf_counter() - t1
@@ -120,6 +136,9 @@ def _scope(res: CheckResult, domain: str) -> str:
 
 def decide_claims(res: CheckResult, proofs: bool) -> list[ClaimResult]:
     z3_by_id = {r.id: r for r in res.z3}
+    for alias, target in Z3_ALIASES.items():
+        if target in z3_by_id:
+            z3_by_id[alias] = z3_by_id[target]
     segs = [] if res.segment is None else [Segment(res.segment_length, s.positions) for s in res.segment.starts]
     out = []
     for spec in CLAIMS:
