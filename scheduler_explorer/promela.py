@@ -29,9 +29,10 @@ One SPIN state is one explorer state (no symmetry reduction), exactly:
   no state.  (SSYNC: a round that activates only robots with a null move is
   a self-loop in both.)
 
-So ``states, stored`` equals the explorer's ``n_states`` with
-``reduction="none"``, and ``transitions`` equals one (SPIN counts the initial
-state as a transition) plus the explorer's distinct edges.
+So ``states, stored`` (with ``-c0``) equals the explorer's ``n_states``
+with ``reduction="none"``, with no offset, and ``transitions`` equals
+``expected_counts``: one for the initial state plus the distinct successors
+of every expanded state (in SSYNC also the round that activates nobody).
 
 Properties: ``collision_free`` (ASYNC: a move onto a held tick; rounds: two
 swept arcs meet), ``min_sum`` (every move of k ticks lowers D* by exactly k),
@@ -53,6 +54,7 @@ from model.costs import matching_cost
 from model.errors import InputError
 from scheduler_explorer.explorer import Exploration, ExploreSettings, _is_goal, explore_start
 from scheduler_explorer.oracle import CachedOracle, DomainSpec
+from scheduler_explorer.semantics import all_idle, initial_state, positions_of, successors
 
 # Assertion names in the model, by the property each one checks.
 ASSERTIONS = {
@@ -77,6 +79,8 @@ class PromelaModel:
     configs: list[tuple[int, ...]]  # configuration id k + 1 is configs[k]
     checks: tuple[str, ...]  # properties the model asserts, plus "deadlock"
     polygon: tuple[int, ...] | None  # the polygon the start fixes, if exactly one
+    expected_states: int  # what pan should report with -c0 (see expected_counts)
+    expected_transitions: int
 
 
 def default_command(ticks: int, positions, settings: ExploreSettings) -> str:
@@ -117,10 +121,47 @@ def build_model(ticks: int, positions, settings: ExploreSettings, command: str |
                          "raise --max-states to export it")
     configs = sorted({tuple(sorted(r[0] for r in s)) for s in exploration.states
                       if len({r[0] for r in s}) == len(s)}, key=_rank)
+    states, transitions = expected_counts(exploration, start)
     gen = _Generator(ticks, start, full, oracle, configs, exploration,
-                     command or default_command(ticks, start, settings))
+                     command or default_command(ticks, start, settings), transitions)
     text = gen.render()
-    return PromelaModel(text, ticks, start, settings, exploration, configs, gen.checks, gen.polygon)
+    return PromelaModel(text, ticks, start, settings, exploration, configs, gen.checks, gen.polygon,
+                        states, transitions)
+
+
+def expected_counts(exploration: Exploration, start) -> tuple[int, int]:
+    """(states, transitions) SPIN should report, recomputed from ``semantics.successors``.
+
+    A search of the semantics from the start that expands what the model
+    expands (not collision states, not goal states) and counts what pan
+    counts: one for the initial state, then one per distinct successor step
+    sequence of every expanded state (a Look with the same target and
+    direction but another polygon is the same step), plus, in SSYNC, the
+    round that activates nobody (a self-loop of every state with a move).
+    Collision states are kept apart from ordinary ones, as the model's
+    ``end_collision`` label keeps them.
+    """
+    e = exploration
+    sem, oracle = e.sem, e.oracle
+    s0 = (initial_state(tuple(start)), False)
+    seen = {s0}
+    stack = [s0]
+    transitions = 1
+    while stack:
+        s, collided = stack.pop()
+        if collided or (all_idle(s) and _is_goal(sem.spec, positions_of(s))):
+            continue
+        distinct = {}
+        for t in successors(sem, oracle, s):
+            if not t.self_loop:
+                distinct.setdefault(t.steps, t)
+        transitions += len(distinct) + (1 if sem.scheduler == "ssync" and distinct else 0)
+        for t in distinct.values():
+            key = (t.next, t.collision is not None)
+            if key not in seen:
+                seen.add(key)
+                stack.append(key)
+    return len(seen), transitions
 
 
 # --- generation --------------------------------------------------------------
@@ -156,7 +197,8 @@ def _array(name: str, values: list[int], per_line: int = 24) -> str:
 
 
 class _Generator:
-    def __init__(self, ticks, start, settings, oracle, configs, exploration, command):
+    def __init__(self, ticks, start, settings, oracle, configs, exploration, command, transitions):
+        self.transitions = transitions
         self.m = ticks
         self.start = start
         self.n = len(start)
@@ -474,7 +516,7 @@ class _Generator:
             " *   pan stops at the first violation; add -c0 to search on and report every kind (pan",
             " *   prints an error only when it differs from the previous one), -cK to stop at the K-th",
             " *   error and write its trail, which spin -t model.pml replays (its @@ lines are the steps).",
-            f" * Expected with -c0: {e.n_states} states stored, {'{'}transitions{'}'} transitions: the explorer's states",
+            f" * Expected with -c0: {e.n_states} states stored, {self.transitions} transitions: the explorer's states",
             " *   without symmetry reduction, one SPIN state per explorer state (collision and goal",
             " *   states included, no initial or end state added).",
             " * Checks: " + ", ".join(c if c != DEADLOCK else "deadlock (invalid end state)" for c in self.checks) + ".",
@@ -505,9 +547,9 @@ class _Generator:
                 "byte rk[N] = 0;      /* in a round: ticks it travels */",
             ]
         state += [
-            f"short cfg = {start_cfg};   /* id of the configuration {{pos}} (a function of pos); 0 after a collision */",
+            f"{_int_type(0, len(self.configs))} cfg = {start_cfg};   /* id of the configuration {{pos}} (a function of pos); 0 after a collision */",
             "",
-            "/* ---- scratch (written before read inside one d_step; not part of the state) ---- */",
+            "/* ---- scratch: hidden (not in the state vector), always written before it is read within one action ---- */",
             "hidden byte y, j, t;",
             "hidden int idx, newcfg, ticks;",
             "hidden byte collision_free, min_sum, target_invariance, reaches_optimum, table_complete;",

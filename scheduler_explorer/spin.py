@@ -372,44 +372,6 @@ def steps_to_trace(model: PromelaModel, steps: list[Step], kind: str) -> dict:
 # --- the cross-check ---------------------------------------------------------
 
 
-def expected_transitions(model: PromelaModel) -> tuple[int, int]:
-    """(states, transitions) SPIN should report, recomputed from ``semantics.successors``.
-
-    A search of the semantics from the start that expands what the model
-    expands (not collision states, not goal states) and counts what pan
-    counts: one for the initial state, then one per distinct successor step
-    sequence of every expanded state (a Look with the same target and
-    direction but another polygon is the same step), plus, in SSYNC, the
-    round that activates nobody (a self-loop of every state with a move).
-    Collision states are kept apart from ordinary ones, as the model's
-    ``end_collision`` label keeps them.
-    """
-    from scheduler_explorer.explorer import _is_goal
-    from scheduler_explorer.semantics import all_idle, successors
-
-    e = model.exploration
-    sem, oracle = e.sem, e.oracle
-    s0 = (initial_state(model.start), False)
-    seen = {s0}
-    stack = [s0]
-    transitions = 1
-    while stack:
-        s, collided = stack.pop()
-        if collided or (all_idle(s) and _is_goal(sem.spec, positions_of(s))):
-            continue
-        distinct = {}
-        for t in successors(sem, oracle, s):
-            if not t.self_loop:
-                distinct.setdefault(t.steps, t)
-        transitions += len(distinct) + (1 if sem.scheduler == "ssync" and distinct else 0)
-        for t in distinct.values():
-            key = (t.next, t.collision is not None)
-            if key not in seen:
-                seen.add(key)
-                stack.append(key)
-    return len(seen), transitions
-
-
 @dataclass
 class CrossCheck:
     """SPIN against the explorer (no symmetry reduction) on one start."""
@@ -441,12 +403,13 @@ def crosscheck(model: PromelaModel, keep: str | None = None, trails: bool = True
 
     e = model.exploration
     res = check_model(model, keep=keep, traces=trails, optimize=optimize, timeout=timeout)
-    _, exp_trans = expected_transitions(model)
+    exp_trans = model.expected_transitions
     mism = []
     if not res.complete:
         mism.append("SPIN's search did not complete")
     if res.states != e.n_states:
-        mism.append(f"states: SPIN stored {res.states}, the explorer has {e.n_states}")
+        mism.append(f"states: SPIN stored {res.states}, the explorer has {e.n_states} "
+                    f"(a recount from the semantics gives {model.expected_states})")
     if res.transitions != exp_trans:
         mism.append(f"transitions: SPIN {res.transitions}, expected {exp_trans} from the semantics")
     if res.deadlocks != e.deadlocks:

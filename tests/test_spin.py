@@ -57,7 +57,7 @@ def test_export_header_says_how_it_was_made_and_how_to_run_it():
     assert text.startswith("/*")
     assert "minsum-verify" in head and "verify export-promela --ticks 16 0,1,3,5 --scheduler async" in head
     assert "spin -a model.pml && gcc -O2 -DSAFETY -o pan pan.c && ./pan -m100000" in head
-    assert "Expected: 348 states stored" in head
+    assert "Expected with -c0: 348 states stored, 765 transitions" in head
     assert "byte pos[N] = {0, 1, 3, 5};" in text and "short tgt[N] = -1;" in text
     assert "end_goal:" in text and "end_collision:" in text
 
