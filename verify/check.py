@@ -20,6 +20,12 @@ from verify.ledger import (
 )
 
 MAX_EXAMPLES = 20
+# Enumeration checks whose hypothesis is a class: they hold vacuously when the class is empty.
+VACUOUS_UNLESS = {
+    "obs-two-on-los": ("I2",), "obs-multi-los": ("I5",), "lemma-extremal-rot": ("I4",), "obs-rot-no-unique": ("I4",),
+    "lemma-8": ("I3",), "thm-main:I3": ("I3",), "thm-main:I6": ("I6",), "thm-main:I1": ("I1'", "I1''"),
+    "thm-main:I2": ("I2",), "thm-main:I4": ("I4",), "thm-main:I5": ("I5",), "l-4": ("I1'", "I1''", "I2", "I4"),
+}
 
 
 def default_ticks(n: int) -> int:
@@ -171,8 +177,10 @@ def _enumerate(res: CheckResult, cid: str) -> MethodResult:
         if w is not None:
             bad.append({"ticks": res.ticks, "positions": list(pos), "class": c.subclass, **w})
     verdict = REFUTED if bad else (UNKNOWN if res.interrupted and not res.classifications else HOLDS)
+    vacuous = cid in VACUOUS_UNLESS and not any(c.subclass in VACUOUS_UNLESS[cid] for c in res.classifications.values())
     return MethodResult("enumeration", verdict, f"{_scope(res, 'circle').split(',')[0]}, every start at {res.ticks} ticks "
-                        f"({len(res.classifications)} up to rotation and reflection)", len(bad), bad[:MAX_EXAMPLES])
+                        f"({len(res.classifications)} up to rotation and reflection)", len(bad), bad[:MAX_EXAMPLES],
+                        "vacuous: no start of the class at this n and tick count" if vacuous else "")
 
 
 def _enumerate_segment(res: CheckResult, cid: str, segs) -> MethodResult:

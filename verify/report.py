@@ -23,7 +23,8 @@ SHORT = {"enumeration": "enum", "exploration": "explore", "z3": "z3"}
 
 
 def _how(c) -> str:
-    return " ".join(f"{SHORT[m.method]}:{SYMBOL[m.verdict]}" for m in c.methods)
+    # "(v)": the method holds vacuously (no start / configuration of the class).
+    return " ".join(f"{SHORT[m.method]}:{SYMBOL[m.verdict]}{'(v)' if 'vacuous' in m.note else ''}" for m in c.methods)
 
 
 def header(res) -> str:
@@ -44,7 +45,8 @@ def ledger_text(res) -> str:
         lines.append(f"{c.spec.id:<{w}}  {c.verdict:<8} {cex if cex else '':>6}  {_how(c):<30} {c.spec.statement}")
     lines.append("")
     lines.append("scopes: enum = every start of the sweep; explore = every adversarial execution of every start of "
-                 "the claim's classes; z3 = every real configuration of n robots.  'starts' = counterexample starts.")
+                 "the claim's classes; z3 = every real configuration of n robots; (v) = vacuous, nothing in the\n"
+                 "claim's class.  'starts' = counterexample starts.")
     lines.append("")
     lines.append(class_table_text(res))
     if res.interrupted:
