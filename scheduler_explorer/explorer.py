@@ -16,7 +16,10 @@ through all its transitions to concrete robot identities.
 
 from __future__ import annotations
 
+import os
+from array import array
 from collections import deque
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 from model.algorithms.registry import Algorithm
@@ -29,10 +32,25 @@ from scheduler_explorer.oracle import CachedOracle, DomainSpec, NaiveOracle
 from scheduler_explorer.properties import PROPERTY_NAMES
 from scheduler_explorer.reduction import FastCanonicalizer, Identity, NaiveCanonicalizer, stabiliser
 from scheduler_explorer.semantics import (
-    Semantics, Step, all_idle, initial_state, positions_of, successors,
+    LOOK, MOVE, SELF, AsyncCodec, Semantics, Step, all_idle, initial_state, positions_of, successors,
 )
 
 HOLDS, VIOLATED, UNKNOWN = "holds", "violated", "unknown"
+
+# ASYNC with the fast reduction and the cached oracle runs on packed states:
+# compiled (``_explore_async_compiled``, numba) when numba is installed, else
+# in pure Python (``_explore_async_compact``).  COMPACT = False forces the
+# generic loop below; KERNEL (or the environment variable MINSUM_KERNEL)
+# = "python" forces the pure-Python compact loop.  Tests compare all three.
+COMPACT = True
+KERNEL = os.environ.get("MINSUM_KERNEL", "auto")
+
+
+def kernel() -> str:
+    """The compact loop in use: "numba" or "python"."""
+    if KERNEL == "python" or _nb is None:
+        return "python"
+    return "numba"
 
 
 @dataclass(frozen=True)
@@ -86,6 +104,8 @@ class Exploration:
 
     @property
     def n_transitions(self) -> int:
+        if isinstance(self.self_loops, ActorSets):
+            return len(self.edges) + len(self.self_loops)  # no empty entries
         return len(self.edges) + sum(1 for s in self.self_loops.values() if s)
 
     def verdict(self, prop: str) -> str:
@@ -160,6 +180,10 @@ def explore_with(start: tuple[int, ...], settings: ExploreSettings, sem: Semanti
         canon = Identity()
     d_start = oracle.d_star(start)
     allowed = set(polys[0]) if len(polys) == 1 else None
+    if COMPACT and sem.scheduler == "async" and settings.reduction == "fast" and isinstance(oracle, CachedOracle):
+        if kernel() == "numba" and len(start) <= 30 and m + 2 < 63:
+            return _explore_async_compiled(start, settings, sem, oracle, polys, group, canon, d_start, allowed)
+        return _explore_async_compact(start, settings, sem, oracle, polys, group, canon, d_start, allowed)
 
     s0 = initial_state(start)
     c0 = canon.canon(s0)
@@ -257,6 +281,1166 @@ def explore_with(start: tuple[int, ...], settings: ExploreSettings, sem: Semanti
             flag("terminates", cyc)
     return Exploration(settings, sem, start, polys, group, states, parent, edges, self_loops, violations,
                        counts, complete, goal, dead, coll, oracle, canon)
+
+
+class PackedStates(Sequence):
+    """The reduced states of a compact exploration, decoded (tuples of robots) on access."""
+
+    def __init__(self, codec: AsyncCodec, packed: list[int]):
+        self.codec, self.packed = codec, packed
+
+    def __len__(self) -> int:
+        return len(self.packed)
+
+    def __getitem__(self, k):
+        if isinstance(k, slice):
+            return [self.codec.unpack(s) for s in self.packed[k]]
+        return self.codec.unpack(self.packed[k])
+
+    def __iter__(self):
+        unpack = self.codec.unpack
+        return (unpack(s) for s in self.packed)
+
+    def __eq__(self, other):
+        if not isinstance(other, Sequence):
+            return NotImplemented
+        return len(self) == len(other) and all(a == b for a, b in zip(self, other))
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        return f"PackedStates({len(self)} states)"
+
+
+class FlatEdges(Sequence):
+    """Edges ``(src, dst, actor)`` stored flat in an int array (12 bytes an edge)."""
+
+    def __init__(self, flat: array):
+        self.flat = flat
+
+    def __len__(self) -> int:
+        return len(self.flat) // 3
+
+    def __getitem__(self, k):
+        if isinstance(k, slice):
+            return [self[i] for i in range(*k.indices(len(self)))]
+        if k < 0:
+            k += len(self)
+        if not 0 <= k < len(self):
+            raise IndexError(k)
+        f = self.flat
+        return (f[3 * k], f[3 * k + 1], f[3 * k + 2])
+
+    def __iter__(self):
+        f = self.flat
+        return zip(f[0::3], f[1::3], f[2::3])
+
+    def __eq__(self, other):
+        if not isinstance(other, Sequence):
+            return NotImplemented
+        return len(self) == len(other) and all(a == b for a, b in zip(self, other))
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        return f"FlatEdges({len(self)} edges)"
+
+
+class ActorSets(Mapping):
+    """state id -> set of robots with a null Look there, stored as bit masks."""
+
+    def __init__(self, bits: dict[int, int]):
+        self.bits = bits
+
+    def __getitem__(self, k) -> set:
+        b = self.bits[k]
+        return {i for i in range(b.bit_length()) if b >> i & 1}
+
+    def __iter__(self):
+        return iter(self.bits)
+
+    def __len__(self) -> int:
+        return len(self.bits)
+
+
+_GOALS: dict = {}
+
+
+def _goal_masks(spec: DomainSpec, n: int) -> frozenset:
+    """Bit sets of the goal configurations (what ``_is_goal`` accepts), for all-idle states."""
+    key = (spec, n)
+    got = _GOALS.get(key)
+    if got is None:
+        m = spec.ticks
+        if spec.domain == "circle":
+            side = m // n
+            cands = [tuple(sorted((r + k * side) % m for k in range(n))) for r in range(side)]
+        else:
+            cands = [segment_targets(Segment(m, tuple(range(n))))]
+        got = _GOALS[key] = frozenset(sum(1 << x for x in c) for c in cands if _is_goal(spec, c))
+    return got
+
+
+def _acyclic(n_nodes: int, flat: array) -> bool:
+    """True when the edges (self-loops ignored) have no cycle.
+
+    Breadth-first numbering makes most graphs of terminating runs point
+    forwards only (src < dst), which is checked in C; otherwise Kahn decides.
+    """
+    src, dst = flat[0::3], flat[1::3]
+    if not any(map(int.__ge__, src, dst)):
+        return True
+    indeg = [0] * n_nodes
+    succ: list[list[int]] = [[] for _ in range(n_nodes)]
+    for a, b in zip(src, dst):
+        if a != b:
+            succ[a].append(b)
+            indeg[b] += 1
+    q = [i for i in range(n_nodes) if indeg[i] == 0]
+    seen = 0
+    while q:
+        u = q.pop()
+        seen += 1
+        for v in succ[u]:
+            indeg[v] -= 1
+            if indeg[v] == 0:
+                q.append(v)
+    return seen == n_nodes
+
+
+def _explore_async_compact(start, settings, sem, oracle, polys, group, canon, d_start, allowed) -> Exploration:
+    """``explore_with`` for ASYNC with the fast reduction, on packed states.
+
+    Same states in the same order, same edges, same verdicts and first
+    violations as the generic loop of ``explore_with``: successors come from
+    ``AsyncCodec.expand`` (``_async``'s order), decisions and D* from the
+    oracle's exact-position caches.  States are stored as ints (see
+    ``semantics``), edges in a flat int array, null Looks as bit masks.
+    """
+    spec = sem.spec
+    m, circle = spec.ticks, spec.domain == "circle"
+    n = len(start)
+    codec = AsyncCodec.get(sem, n)
+    BIT, IS_IDLE = codec.BIT, codec.IS_IDLE
+    pack_codes, codes_of = codec.pack_codes, codec.codes
+    tables = [codec.transform_table(g.sign, g.shift) for g in canon.group]
+    expand = codec.expand
+    choices_mask, dstar_mask = oracle.choices_mask, oracle.d_star_mask
+    exact_choices, exact_dstar = oracle.exact_choices, oracle.exact_dstar
+    goal_masks = _goal_masks(spec, n)
+    max_states = settings.max_states
+    unpack = codec.unpack
+
+    s0 = codec.pack(canon.canon(initial_state(start)))
+    index = {s0: 0}
+    states = [s0]
+    parent = array("i", [-1])
+    edges = array("i")
+    push_edge = edges.extend
+    loops: dict[int, int] = {}
+    violations: dict[str, Violation] = {}
+    counts = {p: 0 for p in PROPERTY_NAMES}
+    goal = dead = coll = 0
+    terminal: set[int] = set()
+    sorted_allowed = sorted(allowed) if allowed is not None else None
+
+    if len(polys) > 1:
+        counts["target_invariance"] += 1
+        violations["target_invariance"] = Violation("target_invariance", 0, None, {
+            "text": f"at the start the robots' Looks name {len(polys)} different polygons, so the algorithm fixes no single one",
+            "polygons": [list(p) for p in polys]})
+
+    complete = True
+    idx = 0
+    while idx < len(states):
+        if terminal and idx in terminal:
+            idx += 1
+            continue
+        s = states[idx]
+        codes = codes_of(s)
+        mask = sum(map(BIT.__getitem__, codes))
+        n_idle = sum(map(IS_IDLE.__getitem__, codes))
+        if n_idle == n:
+            if mask in goal_masks:
+                goal += 1
+                if circle:
+                    pos = tuple(r[0] for r in unpack(s))
+                    cost = matching_cost(start, pos, m)
+                    if cost != d_start:
+                        counts["reaches_optimum"] += 1
+                        if "reaches_optimum" not in violations:
+                            violations["reaches_optimum"] = Violation("reaches_optimum", idx, None, {
+                                "text": f"the robots stop on the polygon {sorted(pos)}, which costs {cost} from the start, more than D* = {d_start}",
+                                "polygon": sorted(pos), "cost": cost, "d_star": d_start})
+                idx += 1
+                continue
+            ch = exact_choices.get(mask)
+            if ch is None:
+                ch = choices_mask(mask)
+            if all(c is None for cs in ch for c in cs):
+                dead += 1
+                pos = tuple(r[0] for r in unpack(s))
+                counts["terminates"] += 1
+                if "terminates" not in violations:
+                    detail = {"text": f"deadlock: every robot is idle and none would move, but {sorted(pos)} is not a regular {len(pos)}-gon",
+                              "positions": sorted(pos), "d_star": oracle.d_star(pos)}
+                    if circle:
+                        detail["class"] = class_of(spec.config(pos))
+                    violations["terminates"] = Violation("terminates", idx, None, detail)
+                idx += 1
+                continue
+            dpos = None
+        else:
+            if n_idle:
+                ch = exact_choices.get(mask)
+                if ch is None:
+                    ch = choices_mask(mask)
+            else:
+                ch = None
+            dpos = exact_dstar.get(mask)
+            if dpos is None:
+                dpos = dstar_mask(mask)
+        for tr in expand(s, codes, mask, ch):
+            kind = tr[0]
+            if kind == SELF:
+                loops[idx] = loops.get(idx, 0) | (1 << tr[1])
+                continue
+            nxt = tr[2]
+            if tables:
+                # The smallest image under the start's symmetries (FastCanonicalizer.canon).
+                cs = list(codes_of(nxt))
+                best = min([sorted(map(tb.__getitem__, cs)) for tb in tables])
+                if best < cs:
+                    nxt = pack_codes(best)
+            j = index.get(nxt)
+            if j is None:
+                if len(states) >= max_states:
+                    complete = False
+                    break
+                j = len(states)
+                index[nxt] = j
+                states.append(nxt)
+                parent.append(idx)
+                if kind == MOVE and tr[4] >= 0:
+                    terminal.add(j)
+                    coll += 1
+            push_edge((idx, j, tr[1]))
+            if kind == MOVE:
+                if tr[4] >= 0:
+                    counts["collision_free"] += 1
+                    if "collision_free" not in violations:
+                        a, b = tr[1], tr[4]
+                        violations["collision_free"] = Violation("collision_free", idx, unpack(nxt), {
+                            "text": f"robots {a} and {b} meet at tick {tr[3]}", "robots": [a, b]})
+                    continue
+                after = exact_dstar.get(tr[5])
+                if after is None:
+                    after = dstar_mask(tr[5])
+                if dpos - after != 1:
+                    counts["min_sum"] += 1
+                    if "min_sum" not in violations:
+                        violations["min_sum"] = Violation("min_sum", idx, unpack(nxt), {
+                            "text": f"a move of 1 tick(s) changes D* from {dpos} to {after}",
+                            "d_star_before": dpos, "d_star_after": after, "ticks_moved": 1})
+            elif kind == LOOK and allowed is not None and tr[3] not in allowed:
+                counts["target_invariance"] += 1
+                if "target_invariance" not in violations:
+                    r, tg, poly = tr[1], tr[3], tr[4]
+                    violations["target_invariance"] = Violation("target_invariance", idx, unpack(nxt), {
+                        "text": f"robot {r} commits to {tg}, not a vertex of the polygon {sorted_allowed} fixed at the start",
+                        "robot": r, "target": tg, "polygon": sorted(allowed), "its_polygon": list(poly)})
+        else:
+            idx += 1
+            continue
+        break  # the state bound was hit
+    state_seq = PackedStates(codec, states)
+    edge_seq = FlatEdges(edges)
+    self_loops = ActorSets(loops)
+    # Without a min_sum violation the graph is acyclic: every edge then lowers
+    # 3 * D* + sum(2 idle, 1 committed but not moved, 3 moved) (a Look by 1, a
+    # Stop by 1, a Move by at least 3 - 2), and that is invariant under the
+    # reduction; so the cycle search runs only where it can find something.
+    # (A Stop needs delta >= 1 moved ticks for this.)
+    if complete and (counts["min_sum"] or sem.delta < 1) and not _acyclic(len(states), edges):
+        cyc = _fair_cycle_in_components(_scc_labels_py(len(states), edges), edges, state_seq, canon, sem, oracle, start)
+        if cyc is not None:
+            counts["terminates"] += 1
+            if "terminates" not in violations:
+                violations["terminates"] = cyc
+    return Exploration(settings, sem, start, polys, group, state_seq, parent, edge_seq, self_loops, violations,
+                       counts, complete, goal, dead, coll, oracle, canon)
+
+
+def _scc_labels_py(n_nodes: int, flat: array) -> list[int]:
+    """Strongly connected component label of every node (edges src == dst ignored); iterative Tarjan."""
+    succ: list[list[int]] = [[] for _ in range(n_nodes)]
+    for a, b in zip(flat[0::3], flat[1::3]):
+        if a != b:
+            succ[a].append(b)
+    index = [-1] * n_nodes
+    low = [0] * n_nodes
+    onstack = [False] * n_nodes
+    label = [-1] * n_nodes
+    stack: list[int] = []
+    counter = nlab = 0
+    for root in range(n_nodes):
+        if index[root] >= 0:
+            continue
+        index[root] = low[root] = counter
+        counter += 1
+        stack.append(root)
+        onstack[root] = True
+        work = [(root, iter(succ[root]))]
+        while work:
+            v, it = work[-1]
+            for w in it:
+                if index[w] < 0:
+                    index[w] = low[w] = counter
+                    counter += 1
+                    stack.append(w)
+                    onstack[w] = True
+                    work.append((w, iter(succ[w])))
+                    break
+                if onstack[w] and index[w] < low[v]:
+                    low[v] = index[w]
+            else:
+                work.pop()
+                if low[v] == index[v]:
+                    while True:
+                        w = stack.pop()
+                        onstack[w] = False
+                        label[w] = nlab
+                        if w == v:
+                            break
+                    nlab += 1
+                if work:
+                    u = work[-1][0]
+                    if low[v] < low[u]:
+                        low[u] = low[v]
+    return label
+
+
+def _fair_cycle_in_components(label, flat: array, states, canon, sem, oracle, start):
+    """``_find_fair_cycle`` given the SCC labels: networkx sees only the components with a cycle.
+
+    Each component's graph is built with its nodes in increasing order and its
+    edges in exploration order, which is how ``g.subgraph(comp)`` of the whole
+    graph presents them, so the covering walks are the same.
+    """
+    label = list(label) if not isinstance(label, list) else label
+    size: dict[int, int] = {}
+    for lab in label:
+        size[lab] = size.get(lab, 0) + 1
+    big = {lab for lab, k in size.items() if k >= 2}
+    if not big:
+        return None
+    import networkx as nx
+
+    from scheduler_explorer.trace import lift_cycle
+
+    nodes: dict[int, list[int]] = {lab: [] for lab in big}
+    for v, lab in enumerate(label):
+        if lab in big:
+            nodes[lab].append(v)
+    comp_edges: dict[int, list[tuple[int, int]]] = {lab: [] for lab in big}
+    for a, b in zip(flat[0::3], flat[1::3]):
+        if a != b:
+            la = label[a]
+            if la in big and la == label[b]:
+                comp_edges[la].append((a, b))
+    for lab in sorted(big, key=lambda lab: nodes[lab][0]):
+        comp = nodes[lab]
+        g = nx.DiGraph()
+        g.add_nodes_from(comp)
+        g.add_edges_from(comp_edges[lab])
+        walk = _covering_walk(g, comp[0])
+        lifted = lift_cycle(states, walk, canon, sem, oracle, start, None)
+        if lifted is not None and lifted["fair"]:
+            return Violation("terminates", walk[0], None, {
+                "text": f"a fair cycle of {len(lifted['steps'])} steps through {len(comp)} states never reaches a regular n-gon",
+                "cycle_states": len(comp)}, cycle=walk)
+    return None
+
+
+# --- compiled kernel (numba) -------------------------------------------------
+#
+# ``_explore_async_compiled`` is ``_explore_async_compact`` with the loop in
+# machine code: states are rows of robot codes (the codes of ``semantics``),
+# the visited set an open-addressing table, decisions come from a table of
+# configuration classes (canonical bit set -> the oracle's decisions and D*)
+# and are mapped back to the configuration by the same canonical form and
+# transform as ``CachedOracle``.  The algorithm itself and D* are never
+# computed in compiled code: when the loop needs a class it has not got, it
+# stops before touching the state, lists the missing classes (scanning ahead
+# through the queue), and Python fills them in from the oracle and resumes.
+# The same happens when the arrays are full.  Results are identical to the
+# pure-Python path (tests/test_parallel.py compares them).
+
+try:  # pragma: no cover - depends on the installation
+    import numba as _nb
+    import numpy as _np
+except ImportError:  # pragma: no cover
+    _nb = None
+    _np = None
+
+_K_DONE, _K_NEED_CLASS, _K_NEED_SPACE = 0, 1, 2
+# counters
+_C_NS, _C_NE, _C_IDX, _C_NGOAL, _C_DEAD, _C_COLL, _C_COMPLETE, _C_NEED = range(8)
+_P_COLL, _P_MIN, _P_TI, _P_TERM = 0, 1, 2, 3
+_NEED_MAX = 512
+
+if _nb is not None:
+    _njit = _nb.njit(cache=True, nogil=True)
+
+    @_njit
+    def _k_mask_positions(mask, n, pos):
+        k = 0
+        x = 0
+        while mask:
+            if mask & 1:
+                pos[k] = x
+                k += 1
+            mask >>= 1
+            x += 1
+        return k
+
+    @_njit
+    def _k_cand(gaps, n, k, j):
+        i = k // 2
+        if k % 2 == 0:
+            return gaps[(i + j) % n]
+        return gaps[(i - 1 - j) % n]
+
+    @_njit
+    def _k_canon(mask, n, m, circle, pos, gaps, canon):
+        """Canonical bit set of the configuration ``mask`` and the transform onto it (as oracle._canon)."""
+        _k_mask_positions(mask, n, pos)
+        if circle:
+            for i in range(n):
+                gaps[i] = (pos[(i + 1) % n] - pos[i]) % m
+            best = 0
+            for k in range(1, 2 * n):
+                for j in range(n):
+                    a = _k_cand(gaps, n, k, j)
+                    b = _k_cand(gaps, n, best, j)
+                    if a != b:
+                        if a < b:
+                            best = k
+                        break
+            sign = 1 if best % 2 == 0 else -1
+            shift = (-sign * pos[best // 2]) % m
+            canon[0] = 0
+            for j in range(n - 1):
+                canon[j + 1] = canon[j] + _k_cand(gaps, n, best, j)
+        else:
+            less = False
+            for j in range(n):
+                a = m - pos[n - 1 - j]
+                if a != pos[j]:
+                    less = a < pos[j]
+                    break
+            if less:
+                sign, shift = -1, m
+                for j in range(n):
+                    canon[j] = m - pos[n - 1 - j]
+            else:
+                sign, shift = 1, 0
+                for j in range(n):
+                    canon[j] = pos[j]
+        cmask = 0
+        for j in range(n):
+            cmask |= 1 << canon[j]
+        return cmask, sign, shift
+
+    @_njit
+    def _k_class_lookup(ckeys, cvals, cmask):
+        size = ckeys.shape[0]
+        h = (cmask * 0x5851F42D4C957F2D) & (size - 1)
+        while True:
+            k = ckeys[h]
+            if k == cmask:
+                return cvals[h]
+            if k == 0:
+                return -1
+            h = (h + 1) & (size - 1)
+
+    @_njit
+    def _k_class_insert(ckeys, cvals, cmask, e):
+        size = ckeys.shape[0]
+        h = (cmask * 0x5851F42D4C957F2D) & (size - 1)
+        while ckeys[h] != 0 and ckeys[h] != cmask:
+            h = (h + 1) & (size - 1)
+        ckeys[h] = cmask
+        cvals[h] = e
+
+    @_njit
+    def _k_world_options(e, sign, shift, n, m, circle, canon, copt_cnt, copt_t, copt_d, wcnt, wt, wd):
+        """The class entry's decisions mapped back onto the world robots (sorted), as CachedOracle.choices."""
+        if circle:
+            isg, ish = sign, (-sign * shift) % m
+        else:
+            isg, ish = sign, shift
+        # world position of canonical robot k; robots sorted by it
+        wpos = _np.empty(n, _np.int64)
+        for k in range(n):
+            v = isg * canon[k] + ish
+            wpos[k] = v % m if circle else v
+        order = _np.argsort(wpos)
+        for j in range(n):
+            k = order[j]
+            c = copt_cnt[e, k]
+            wcnt[j] = c
+            for o in range(c):
+                t = copt_t[e, k, o]
+                if t < 0:
+                    wt[j, o] = -1
+                    wd[j, o] = 0
+                else:
+                    v = isg * t + ish
+                    wt[j, o] = v % m if circle else v
+                    wd[j, o] = isg * copt_d[e, k, o]
+
+    @_njit
+    def _k_hash_row(row, n):
+        h = _np.uint64(14695981039346656037)
+        for j in range(n):
+            h = (h ^ _np.uint64(row[j])) * _np.uint64(1099511628211)
+        return h
+
+    @_njit
+    def _k_find_or_add(S, htab, row, n, ctr, parent, src, max_states):
+        """Index of state ``row`` (added if new); -1 if new and the bound is reached. Second value: added."""
+        size = htab.shape[0]
+        h = _k_hash_row(row, n) & _np.uint64(size - 1)
+        while True:
+            j = htab[h]
+            if j < 0:
+                break
+            same = True
+            for q in range(n):
+                if S[j, q] != row[q]:
+                    same = False
+                    break
+            if same:
+                return j, False
+            h = (h + _np.uint64(1)) & _np.uint64(size - 1)
+        ns = ctr[_C_NS]
+        if ns >= max_states:
+            return -1, False
+        for q in range(n):
+            S[ns, q] = row[q]
+        htab[h] = ns
+        parent[ns] = src
+        ctr[_C_NS] = ns + 1
+        return ns, True
+
+    @_njit
+    def _k_rehash(S, ns, n, htab):
+        size = htab.shape[0]
+        for j in range(ns):
+            h = _k_hash_row(S[j], n) & _np.uint64(size - 1)
+            while htab[h] >= 0:
+                h = (h + _np.uint64(1)) & _np.uint64(size - 1)
+            htab[h] = j
+
+    @_njit
+    def _k_sort_row(row, n):
+        for a in range(1, n):
+            v = row[a]
+            b = a - 1
+            while b >= 0 and row[b] > v:
+                row[b + 1] = row[b]
+                b -= 1
+            row[b + 1] = v
+
+    @_njit
+    def _k_canon_state(row, n, gtab, img):
+        """Replace ``row`` (sorted) by its smallest image under the group tables (FastCanonicalizer.canon)."""
+        ng = gtab.shape[0]
+        if ng == 0:
+            return
+        best = row.copy()
+        for g in range(ng):
+            for q in range(n):
+                img[q] = gtab[g, row[q]]
+            _k_sort_row(img, n)
+            for q in range(n):
+                if img[q] != best[q]:
+                    if img[q] < best[q]:
+                        for r in range(n):
+                            best[r] = img[r]
+                    break
+        for q in range(n):
+            row[q] = best[q]
+
+    @_njit
+    def _k_need(need, ctr, cmask):
+        c = ctr[_C_NEED]
+        for q in range(c):
+            if need[q] == cmask:
+                return
+        if c < need.shape[0]:
+            need[c] = cmask
+            ctr[_C_NEED] = c + 1
+
+    @_njit
+    def _k_missing(codes, n, m, circle, T, D1, ckeys, cvals, goals_mask, pos, gaps, canon, need, ctr, all_idle_goal_ok):
+        """Add to ``need`` the classes state ``codes`` needs that the table lacks; True if none is missing."""
+        K3 = 3 * D1
+        XS = T * K3
+        mask = 0
+        n_idle = 0
+        for q in range(n):
+            c = codes[q]
+            mask |= 1 << (c // XS)
+            if (c // K3) % T == 0:
+                n_idle += 1
+        if n_idle == n:
+            for g in range(goals_mask.shape[0]):
+                if goals_mask[g] == mask:
+                    return True
+        ok = True
+        cm, sg, sh = _k_canon(mask, n, m, circle, pos, gaps, canon)
+        if _k_class_lookup(ckeys, cvals, cm) < 0:
+            _k_need(need, ctr, cm)
+            ok = False
+        for q in range(n):
+            c = codes[q]
+            tg1 = (c // K3) % T
+            if tg1 == 0:
+                continue
+            x = c // XS
+            d = (c // D1) % 3 - 1
+            y = x + d
+            if circle:
+                if y == m:
+                    y = 0
+                elif y < 0:
+                    y = m - 1
+            if mask & (1 << y):
+                continue  # a collision: no D* needed
+            nm = mask ^ (1 << x) ^ (1 << y)
+            cm, sg, sh = _k_canon(nm, n, m, circle, pos, gaps, canon)
+            if _k_class_lookup(ckeys, cvals, cm) < 0:
+                _k_need(need, ctr, cm)
+                ok = False
+        return ok
+
+    @_njit
+    def _k_explore(n, m, circle, delta, rigid, T, D1, gtab, allowed, has_allowed, goals_mask, max_states,
+                   ckeys, cvals, copt_cnt, copt_t, copt_d, cdstar,
+                   S, htab, parent, term, loops, E, goals, ctr, vcount, vfirst, need):
+        K3 = 3 * D1
+        XS = T * K3
+        pos = _np.empty(n, _np.int64)
+        gaps = _np.empty(n, _np.int64)
+        canon = _np.empty(n, _np.int64)
+        codes = _np.empty(n, _np.int64)
+        row = _np.empty(n, _np.int64)
+        img = _np.empty(n, _np.int64)
+        wcnt = _np.empty(n, _np.int64)
+        wt = _np.empty((n, 2), _np.int64)
+        wd = _np.empty((n, 2), _np.int64)
+        cap = S.shape[0]
+        ecap = E.shape[0]
+        gcap = goals.shape[0]
+        idx = ctr[_C_IDX]
+        while idx < ctr[_C_NS]:
+            if term[idx]:
+                idx += 1
+                continue
+            for q in range(n):
+                codes[q] = S[idx, q]
+            # everything this state needs, before it is touched
+            ctr[_C_NEED] = 0
+            if not _k_missing(codes, n, m, circle, T, D1, ckeys, cvals, goals_mask, pos, gaps, canon, need, ctr, True):
+                look = idx + 1
+                while look < ctr[_C_NS] and ctr[_C_NEED] < need.shape[0] // 2 and look < idx + 4096:
+                    if not term[look]:
+                        for q in range(n):
+                            row[q] = S[look, q]
+                        _k_missing(row, n, m, circle, T, D1, ckeys, cvals, goals_mask, pos, gaps, canon, need, ctr, True)
+                    look += 1
+                ctr[_C_IDX] = idx
+                return _K_NEED_CLASS
+            if ctr[_C_NS] + 3 * n + 1 > cap or ctr[_C_NE] + 3 * n + 1 > ecap or ctr[_C_NGOAL] + 1 > gcap:
+                ctr[_C_IDX] = idx
+                return _K_NEED_SPACE
+            mask = 0
+            n_idle = 0
+            for q in range(n):
+                c = codes[q]
+                mask |= 1 << (c // XS)
+                if (c // K3) % T == 0:
+                    n_idle += 1
+            dpos = 0
+            if n_idle == n:
+                is_goal = False
+                for g in range(goals_mask.shape[0]):
+                    if goals_mask[g] == mask:
+                        is_goal = True
+                if is_goal:
+                    goals[ctr[_C_NGOAL]] = idx
+                    ctr[_C_NGOAL] += 1
+                    idx += 1
+                    continue
+            cm, sg, sh = _k_canon(mask, n, m, circle, pos, gaps, canon)
+            e = _k_class_lookup(ckeys, cvals, cm)
+            if n_idle:
+                _k_world_options(e, sg, sh, n, m, circle, canon, copt_cnt, copt_t, copt_d, wcnt, wt, wd)
+            if n_idle == n:
+                moving = False
+                for j in range(n):
+                    for o in range(wcnt[j]):
+                        if wt[j, o] >= 0:
+                            moving = True
+                if not moving:
+                    ctr[_C_DEAD] += 1
+                    vcount[_P_TERM] += 1
+                    if vfirst[_P_TERM, 0] < 0:
+                        vfirst[_P_TERM, 0] = idx
+                    idx += 1
+                    continue
+            else:
+                dpos = cdstar[e]
+            for i in range(n):
+                c = codes[i]
+                tg1 = (c // K3) % T
+                if tg1 == 0:  # idle: Look
+                    for o in range(wcnt[i]):
+                        t = wt[i, o]
+                        if t < 0:
+                            loops[idx] |= 1 << i
+                            continue
+                        d = wd[i, o]
+                        for q in range(n):
+                            row[q] = codes[q]
+                        row[i] = c + (t + 1) * K3 + d * D1
+                        _k_canon_state(row, n, gtab, img)
+                        j, added = _k_find_or_add(S, htab, row, n, ctr, parent, idx, max_states)
+                        if j < 0:
+                            ctr[_C_COMPLETE] = 0
+                            ctr[_C_IDX] = idx
+                            return _K_DONE
+                        ne = ctr[_C_NE]
+                        E[ne, 0] = idx
+                        E[ne, 1] = j
+                        E[ne, 2] = i
+                        ctr[_C_NE] = ne + 1
+                        if has_allowed and not (allowed >> t) & 1:
+                            vcount[_P_TI] += 1
+                            if vfirst[_P_TI, 0] < 0:
+                                vfirst[_P_TI, 0] = idx
+                                vfirst[_P_TI, 1] = j
+                                vfirst[_P_TI, 2] = i
+                                vfirst[_P_TI, 3] = t
+                                vfirst[_P_TI, 4] = o
+                    continue
+                x = c // XS
+                tg = tg1 - 1
+                d = (c // D1) % 3 - 1
+                mv = c % D1
+                y = x + d
+                wrapped = False
+                if circle:
+                    if y == m:
+                        y = 0
+                        wrapped = True
+                    elif y < 0:
+                        y = m - 1
+                        wrapped = True
+                if y == tg:
+                    nc = ((y * T) * 3 + 1) * D1
+                else:
+                    nc = c + (y - x) * XS + (1 if mv < delta else 0)
+                for q in range(n):
+                    row[q] = codes[q]
+                row[i] = nc
+                hit = -1
+                if mask & (1 << y):
+                    for q in range(n):
+                        if q != i and codes[q] // XS == y:
+                            hit = q
+                            break
+                    _k_sort_row(row, n)
+                elif wrapped:
+                    _k_sort_row(row, n)
+                _k_canon_state(row, n, gtab, img)
+                j, added = _k_find_or_add(S, htab, row, n, ctr, parent, idx, max_states)
+                if j < 0:
+                    ctr[_C_COMPLETE] = 0
+                    ctr[_C_IDX] = idx
+                    return _K_DONE
+                if added and hit >= 0:
+                    term[j] = 1
+                    ctr[_C_COLL] += 1
+                ne = ctr[_C_NE]
+                E[ne, 0] = idx
+                E[ne, 1] = j
+                E[ne, 2] = i
+                ctr[_C_NE] = ne + 1
+                if hit >= 0:
+                    vcount[_P_COLL] += 1
+                    if vfirst[_P_COLL, 0] < 0:
+                        vfirst[_P_COLL, 0] = idx
+                        vfirst[_P_COLL, 1] = j
+                        vfirst[_P_COLL, 2] = i
+                        vfirst[_P_COLL, 3] = hit
+                        vfirst[_P_COLL, 4] = y
+                else:
+                    nm = mask ^ (1 << x) ^ (1 << y)
+                    cm2, sg2, sh2 = _k_canon(nm, n, m, circle, pos, gaps, canon)
+                    after = cdstar[_k_class_lookup(ckeys, cvals, cm2)]
+                    if dpos - after != 1:
+                        vcount[_P_MIN] += 1
+                        if vfirst[_P_MIN, 0] < 0:
+                            vfirst[_P_MIN, 0] = idx
+                            vfirst[_P_MIN, 1] = j
+                            vfirst[_P_MIN, 2] = dpos
+                            vfirst[_P_MIN, 3] = after
+                if not rigid and mv >= delta:
+                    for q in range(n):
+                        row[q] = codes[q]
+                    row[i] = ((x * T) * 3 + 1) * D1
+                    _k_canon_state(row, n, gtab, img)
+                    j, added = _k_find_or_add(S, htab, row, n, ctr, parent, idx, max_states)
+                    if j < 0:
+                        ctr[_C_COMPLETE] = 0
+                        ctr[_C_IDX] = idx
+                        return _K_DONE
+                    ne = ctr[_C_NE]
+                    E[ne, 0] = idx
+                    E[ne, 1] = j
+                    E[ne, 2] = i
+                    ctr[_C_NE] = ne + 1
+            idx += 1
+        ctr[_C_IDX] = idx
+        return _K_DONE
+
+    @_njit
+    def _k_scc(nn, E, ne):
+        """Strongly connected component label of every node (edges src == dst ignored); iterative Tarjan."""
+        deg = _np.zeros(nn + 1, _np.int64)
+        for k in range(ne):
+            if E[k, 0] != E[k, 1]:
+                deg[E[k, 0] + 1] += 1
+        for v in range(nn):
+            deg[v + 1] += deg[v]
+        adj = _np.empty(deg[nn], _np.int64)
+        fill = deg[:nn].copy()
+        for k in range(ne):
+            a = E[k, 0]
+            if a != E[k, 1]:
+                adj[fill[a]] = E[k, 1]
+                fill[a] += 1
+        index = _np.full(nn, -1, _np.int64)
+        low = _np.zeros(nn, _np.int64)
+        onstack = _np.zeros(nn, _np.bool_)
+        label = _np.full(nn, -1, _np.int64)
+        stack = _np.empty(nn, _np.int64)
+        sp = 0
+        cs_node = _np.empty(nn, _np.int64)
+        cs_edge = _np.empty(nn, _np.int64)
+        counter = 0
+        nlab = 0
+        for root in range(nn):
+            if index[root] >= 0:
+                continue
+            top = 0
+            cs_node[0] = root
+            cs_edge[0] = deg[root]
+            index[root] = counter
+            low[root] = counter
+            counter += 1
+            stack[sp] = root
+            sp += 1
+            onstack[root] = True
+            while top >= 0:
+                v = cs_node[top]
+                k = cs_edge[top]
+                if k < deg[v + 1]:
+                    cs_edge[top] = k + 1
+                    w = adj[k]
+                    if index[w] < 0:
+                        index[w] = counter
+                        low[w] = counter
+                        counter += 1
+                        stack[sp] = w
+                        sp += 1
+                        onstack[w] = True
+                        top += 1
+                        cs_node[top] = w
+                        cs_edge[top] = deg[w]
+                    elif onstack[w]:
+                        if index[w] < low[v]:
+                            low[v] = index[w]
+                else:
+                    if low[v] == index[v]:
+                        while True:
+                            sp -= 1
+                            w = stack[sp]
+                            onstack[w] = False
+                            label[w] = nlab
+                            if w == v:
+                                break
+                        nlab += 1
+                    top -= 1
+                    if top >= 0:
+                        u = cs_node[top]
+                        if low[v] < low[u]:
+                            low[u] = low[v]
+        return label
+
+
+class RowStates(Sequence):
+    """The reduced states of a compiled exploration: rows of robot codes, decoded on access."""
+
+    def __init__(self, codec: AsyncCodec, rows):
+        self.codec, self.rows = codec, rows
+
+    def __len__(self) -> int:
+        return len(self.rows)
+
+    def _decode(self, row) -> tuple:
+        X, TG, DR, MV = self.codec.X, self.codec.TG, self.codec.DR, self.codec.MV
+        return tuple((X[c], TG[c], DR[c], MV[c]) for c in row)
+
+    def __getitem__(self, k):
+        if isinstance(k, slice):
+            return [self._decode(r) for r in self.rows[k].tolist()]
+        return self._decode(self.rows[int(k)].tolist())
+
+    def __iter__(self):
+        for r in self.rows.tolist():
+            yield self._decode(r)
+
+    __eq__ = PackedStates.__eq__
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        return f"RowStates({len(self)} states)"
+
+
+class ArrayActorSets(ActorSets):
+    """``ActorSets`` over an array of bit masks indexed by state (zero: no null Look)."""
+
+    def __init__(self, arr):
+        self.arr = arr
+        self._n = int(_np.count_nonzero(arr))
+        self.bits = self
+
+    def __getitem__(self, k) -> set:
+        k = int(k)
+        if not 0 <= k < len(self.arr) or not self.arr[k]:
+            raise KeyError(k)
+        b = int(self.arr[k])
+        return {i for i in range(b.bit_length()) if b >> i & 1}
+
+    def get(self, k, default=None):
+        try:
+            return self[k]
+        except KeyError:
+            return default
+
+    def __contains__(self, k) -> bool:
+        return isinstance(k, int) and 0 <= k < len(self.arr) and bool(self.arr[k])
+
+    def __iter__(self):
+        return iter(_np.flatnonzero(self.arr).tolist())
+
+    def __len__(self) -> int:
+        return self._n
+
+
+class _ClassArrays:
+    """The oracle's class cache as arrays for the compiled kernel (canonical bit set -> decisions, D*)."""
+
+    def __init__(self, n: int):
+        self.n = n
+        self.count = 0
+        self.ckeys = _np.zeros(1 << 12, _np.int64)
+        self.cvals = _np.full(1 << 12, -1, _np.int64)
+        cap = 1 << 11
+        self.copt_cnt = _np.zeros((cap, n), _np.int64)
+        self.copt_t = _np.full((cap, n, 2), -1, _np.int64)
+        self.copt_d = _np.zeros((cap, n, 2), _np.int64)
+        self.cdstar = _np.zeros(cap, _np.int64)
+
+    def _grow(self):
+        cap = 2 * len(self.cdstar)
+        for name in ("copt_cnt", "copt_t", "copt_d", "cdstar"):
+            a = getattr(self, name)
+            b = _np.zeros((cap,) + a.shape[1:], a.dtype)
+            if name == "copt_t":
+                b[:] = -1
+            b[:len(a)] = a
+            setattr(self, name, b)
+
+    def add(self, cmask: int, choices, dstar: int):
+        e = self.count
+        if e >= len(self.cdstar):
+            self._grow()
+        for k, cs in enumerate(choices):
+            self.copt_cnt[e, k] = len(cs)
+            for o, c in enumerate(cs):
+                if c is not None:
+                    self.copt_t[e, k, o] = c[0]
+                    self.copt_d[e, k, o] = c[1]
+        self.cdstar[e] = dstar
+        self.count = e + 1
+        if 2 * self.count > len(self.ckeys):
+            keys, vals = self.ckeys, self.cvals
+            self.ckeys = _np.zeros(2 * len(keys), _np.int64)
+            self.cvals = _np.full(2 * len(keys), -1, _np.int64)
+            for h in _np.flatnonzero(keys).tolist():
+                _k_class_insert(self.ckeys, self.cvals, keys[h], vals[h])
+        _k_class_insert(self.ckeys, self.cvals, cmask, e)
+
+
+def _class_arrays(oracle, n: int) -> "_ClassArrays":
+    tbl = oracle.compiled.get(n)
+    if tbl is None:
+        tbl = oracle.compiled[n] = _ClassArrays(n)
+    return tbl
+
+
+def _fill_classes(oracle, tbl: "_ClassArrays", masks) -> None:
+    """Class entries for canonical bit sets: from the oracle's class caches, computed there if new."""
+    for cm in dict.fromkeys(int(x) for x in masks):
+        canon = CachedOracle.positions_of_mask(cm)
+        got, dv = oracle.class_facts(canon)
+        tbl.add(cm, got, dv)
+
+
+def _np_group_tables(codec: AsyncCodec, group) -> "_np.ndarray":
+    key = tuple((g.sign, g.shift) for g in group)
+    cache = codec.__dict__.setdefault("_np_groups", {})
+    got = cache.get(key)
+    if got is None:
+        if group:
+            got = _np.array([codec.transform_table(g.sign, g.shift) for g in group], _np.int64)
+        else:
+            got = _np.zeros((0, len(codec.X)), _np.int64)
+        cache[key] = got
+    return got
+
+
+def _grow_rows(a, cap, fill=0):
+    b = _np.full((cap,) + a.shape[1:], fill, a.dtype)
+    b[:len(a)] = a
+    return b
+
+
+def _explore_async_compiled(start, settings, sem, oracle, polys, group, canon, d_start, allowed) -> Exploration:
+    """``_explore_async_compact`` with the loop compiled (see the comment at the top of this section)."""
+    spec = sem.spec
+    m, circle = spec.ticks, spec.domain == "circle"
+    n = len(start)
+    codec = AsyncCodec.get(sem, n)
+    tbl = _class_arrays(oracle, n)
+    gtab = _np_group_tables(codec, canon.group)
+    goals_mask = _np.array(sorted(_goal_masks(spec, n)), _np.int64)
+    allowed_bits = sum(1 << t for t in allowed) if allowed is not None else 0
+    cap, ecap, gcap = 256, 1024, 16
+    S = _np.zeros((cap, n), _np.int32)
+    htab = _np.full(2 * cap, -1, _np.int64)
+    parent = _np.zeros(cap, _np.int32)
+    term = _np.zeros(cap, _np.int8)
+    loops = _np.zeros(cap, _np.int32)
+    E = _np.zeros((ecap, 3), _np.int32)
+    goals = _np.zeros(gcap, _np.int64)
+    ctr = _np.zeros(8, _np.int64)
+    vcount = _np.zeros(5, _np.int64)
+    vfirst = _np.full((5, 6), -1, _np.int64)
+    need = _np.zeros(_NEED_MAX, _np.int64)
+    S[0] = sorted(codec.code(r) for r in canon.canon(initial_state(start)))
+    parent[0] = -1
+    _k_rehash(S, 1, n, htab)
+    ctr[_C_NS] = 1
+    ctr[_C_COMPLETE] = 1
+    while True:
+        status = _k_explore(n, m, circle, sem.delta, sem.rigid, codec.T, codec.D1, gtab, allowed_bits,
+                            allowed is not None, goals_mask, settings.max_states,
+                            tbl.ckeys, tbl.cvals, tbl.copt_cnt, tbl.copt_t, tbl.copt_d, tbl.cdstar,
+                            S, htab, parent, term, loops, E, goals, ctr, vcount, vfirst, need)
+        if status == _K_DONE:
+            break
+        if status == _K_NEED_CLASS:
+            _fill_classes(oracle, tbl, need[:ctr[_C_NEED]])
+            continue
+        if ctr[_C_NS] + 3 * n + 1 > len(S):
+            cap = 2 * len(S)
+            S, parent, term, loops = _grow_rows(S, cap), _grow_rows(parent, cap), _grow_rows(term, cap), _grow_rows(loops, cap)
+            htab = _np.full(2 * cap, -1, _np.int64)
+            _k_rehash(S, int(ctr[_C_NS]), n, htab)
+        if ctr[_C_NE] + 3 * n + 1 > len(E):
+            E = _grow_rows(E, 2 * len(E))
+        if ctr[_C_NGOAL] + 1 > len(goals):
+            goals = _grow_rows(goals, 2 * len(goals))
+    ns, ne = int(ctr[_C_NS]), int(ctr[_C_NE])
+    complete = bool(ctr[_C_COMPLETE])
+    states = RowStates(codec, S[:ns])
+    parent_a = array("i", parent[:ns].tobytes())
+    flat = array("i", E[:ne].tobytes())
+    self_loops = ArrayActorSets(loops[:ns])
+    terminal = set(_np.flatnonzero(term[:ns]).tolist())
+    violations: dict[str, Violation] = {}
+    counts = {p: 0 for p in PROPERTY_NAMES}
+    if len(polys) > 1:
+        counts["target_invariance"] += 1
+        violations["target_invariance"] = Violation("target_invariance", 0, None, {
+            "text": f"at the start the robots' Looks name {len(polys)} different polygons, so the algorithm fixes no single one",
+            "polygons": [list(p) for p in polys]})
+    vc = vcount.tolist()
+    vf = vfirst.tolist()
+    counts["collision_free"] += vc[_P_COLL]
+    if vc[_P_COLL]:
+        src, dst, a, b, y = vf[_P_COLL][:5]
+        violations["collision_free"] = Violation("collision_free", src, states[dst], {
+            "text": f"robots {a} and {b} meet at tick {y}", "robots": [a, b]})
+    counts["min_sum"] += vc[_P_MIN]
+    if vc[_P_MIN]:
+        src, dst, before, after = vf[_P_MIN][:4]
+        violations["min_sum"] = Violation("min_sum", src, states[dst], {
+            "text": f"a move of 1 tick(s) changes D* from {before} to {after}",
+            "d_star_before": before, "d_star_after": after, "ticks_moved": 1})
+    counts["target_invariance"] += vc[_P_TI]
+    if vc[_P_TI] and "target_invariance" not in violations:
+        src, dst, r, tg, o = vf[_P_TI][:5]
+        pos = tuple(x[0] for x in states[src])
+        poly = oracle.choices(pos)[r][o][2]
+        violations["target_invariance"] = Violation("target_invariance", src, states[dst], {
+            "text": f"robot {r} commits to {tg}, not a vertex of the polygon {sorted(allowed)} fixed at the start",
+            "robot": r, "target": tg, "polygon": sorted(allowed), "its_polygon": list(poly)})
+    counts["terminates"] += vc[_P_TERM]
+    if vc[_P_TERM]:
+        src = vf[_P_TERM][0]
+        pos = tuple(x[0] for x in states[src])
+        detail = {"text": f"deadlock: every robot is idle and none would move, but {sorted(pos)} is not a regular {len(pos)}-gon",
+                  "positions": sorted(pos), "d_star": oracle.d_star(pos)}
+        if circle:
+            detail["class"] = class_of(spec.config(pos))
+        violations["terminates"] = Violation("terminates", src, None, detail)
+    n_goal = int(ctr[_C_NGOAL])
+    if circle:
+        for gi in goals[:n_goal].tolist():
+            pos = tuple(x[0] for x in states[gi])
+            cost = matching_cost(start, pos, m)
+            if cost != d_start:
+                counts["reaches_optimum"] += 1
+                if "reaches_optimum" not in violations:
+                    violations["reaches_optimum"] = Violation("reaches_optimum", gi, None, {
+                        "text": f"the robots stop on the polygon {sorted(pos)}, which costs {cost} from the start, more than D* = {d_start}",
+                        "polygon": sorted(pos), "cost": cost, "d_star": d_start})
+    if complete and (vc[_P_MIN] or sem.delta < 1):
+        label = _k_scc(ns, E, ne)
+        cyc = _fair_cycle_in_components(label, flat, states, canon, sem, oracle, start)
+        if cyc is not None:
+            counts["terminates"] += 1
+            if "terminates" not in violations:
+                violations["terminates"] = cyc
+    return Exploration(settings, sem, start, polys, group, states, parent_a, FlatEdges(flat), self_loops, violations,
+                       counts, complete, n_goal, int(ctr[_C_DEAD]), int(ctr[_C_COLL]), oracle, canon)
 
 
 def _find_fair_cycle(states, edges, self_loops, terminal, canon, sem, oracle, start, index):

@@ -80,21 +80,25 @@ def ring_canonical(positions: tuple[int, ...], m: int) -> tuple[tuple[int, ...],
     """Canonical sorted positions of a ring configuration and a transform onto it.
 
     Candidates: the 2n images putting some robot at 0, compared by gap
-    sequence (equivalently by position tuple).
+    sequence (equivalently by position tuple); the first smallest in the
+    order (robot 0 clockwise, robot 0 counter-clockwise, robot 1 ...) wins.
+    The candidates are slices of the doubled gap sequence and of its reverse,
+    so the comparison runs in C.
     """
     n = len(positions)
     gaps = [(positions[(i + 1) % n] - positions[i]) % m for i in range(n)]
-    best = None
-    best_key = None
+    g2 = gaps + gaps
+    rg = gaps[::-1]
+    r2 = rg + rg
+    cands = []
     for i in range(n):
-        g = tuple(gaps[i:] + gaps[:i])
-        if best is None or g < best:
-            best, best_key = g, (1, i)
-        # Counter-clockwise from robot i: gaps[i-1], gaps[i-2], ...
-        r = tuple(gaps[(i - 1 - k) % n] for k in range(n))
-        if r < best:
-            best, best_key = r, (-1, i)
-    sign, i = best_key
+        cands.append(tuple(g2[i:i + n]))
+        # Counter-clockwise from robot i: gaps[i-1], gaps[i-2], ... = reversed gaps from n-i.
+        j = (n - i) % n
+        cands.append(tuple(r2[j:j + n]))
+    best = min(cands)
+    k = cands.index(best)
+    sign, i = (1 if k % 2 == 0 else -1), k // 2
     t = Transform(sign, (-sign * positions[i]) % m)
     canon = [0]
     for g in best[:-1]:
@@ -103,14 +107,39 @@ def ring_canonical(positions: tuple[int, ...], m: int) -> tuple[tuple[int, ...],
 
 
 class CachedOracle:
-    """Decisions and D* cached per configuration class (see module docstring)."""
+    """Decisions and D* cached per configuration class (see module docstring).
 
-    def __init__(self, alg: Algorithm, spec: DomainSpec):
+    On top of the class cache, ``by_mask`` caches the answer for the exact
+    positions, keyed by their bit set (bit x set when a robot is at tick x):
+    the explorer meets the same concrete configuration many times, and the
+    bit set costs no canonical form and no mapping back.  Answers are the
+    very tuples ``choices`` returns; the per-robot answers are interned, so an
+    entry is one tuple of n shared references.
+    """
+
+    def __init__(self, alg: Algorithm, spec: DomainSpec, max_exact: int = 4_000_000):
         self.alg, self.spec = alg, spec
         self._choices: dict = {}
         self._dstar: dict = {}
         self.hits = 0
         self.misses = 0
+        self.max_exact = max_exact
+        self.exact_choices: dict = {}  # position bit set -> choices(positions)
+        self.exact_dstar: dict = {}  # position bit set -> d_star(positions)
+        self._intern: dict = {}
+        self.compiled: dict = {}  # n -> the class cache as arrays, for the explorer's compiled kernel
+
+    def class_facts(self, canon: tuple[int, ...]):
+        """Decisions and D* of a canonical configuration (what the class caches hold), computed if new."""
+        got = self._choices.get(canon)
+        if got is None:
+            self.misses += 1
+            got = _world_choices(self.alg, self.spec, canon)
+            self._choices[canon] = got
+        v = self._dstar.get(canon)
+        if v is None:
+            v = self._dstar[canon] = _dstar(self.spec, canon)
+        return got, v
 
     def _canon(self, positions):
         if self.spec.domain == "circle":
@@ -120,6 +149,38 @@ class CachedOracle:
         if mirrored < positions:
             return mirrored, Transform(-1, m)
         return positions, Transform(1, 0)
+
+    @staticmethod
+    def positions_of_mask(mask: int) -> tuple[int, ...]:
+        out = []
+        x = 0
+        while mask:
+            if mask & 1:
+                out.append(x)
+            mask >>= 1
+            x += 1
+        return tuple(out)
+
+    def choices_mask(self, mask: int):
+        """``choices`` of the positions whose bit set is ``mask`` (cached by the exact positions)."""
+        got = self.exact_choices.get(mask)
+        if got is None:
+            got = self.choices(self.positions_of_mask(mask))
+            intern = self._intern
+            got = tuple(intern.setdefault(cs, cs) for cs in got)
+            if len(self.exact_choices) >= self.max_exact:
+                self.exact_choices.clear()
+            self.exact_choices[mask] = got
+        return got
+
+    def d_star_mask(self, mask: int) -> int:
+        got = self.exact_dstar.get(mask)
+        if got is None:
+            got = self.d_star(self.positions_of_mask(mask))
+            if len(self.exact_dstar) >= self.max_exact:
+                self.exact_dstar.clear()
+            self.exact_dstar[mask] = got
+        return got
 
     def choices(self, positions: tuple[int, ...]) -> tuple[tuple[Choice, ...], ...]:
         canon, t = self._canon(positions)
@@ -133,13 +194,15 @@ class CachedOracle:
         if canon == positions:
             return got
         m = self.spec.ticks
-        inv = t.inverse(m) if self.spec.domain == "circle" else t  # the segment mirror is an involution
-        mod = m if self.spec.domain == "circle" else None
+        circle = self.spec.domain == "circle"
+        inv = t.inverse(m) if circle else t  # the segment mirror is an involution
+        sg, sh = inv.sign, inv.shift
         # canonical index k holds the robot at canon[k]; world robot at inv(canon[k]).
-        world_pos = [inv.sign * c + inv.shift for c in canon]
-        if mod:
-            world_pos = [x % mod for x in world_pos]
-        order = sorted(range(len(canon)), key=lambda k: world_pos[k])
+        if circle:
+            world_pos = [(sg * c + sh) % m for c in canon]
+        else:
+            world_pos = [sg * c + sh for c in canon]
+        order = sorted(range(len(canon)), key=world_pos.__getitem__)
         out = []
         for k in order:
             cs = []
@@ -148,12 +211,10 @@ class CachedOracle:
                     cs.append(None)
                     continue
                 tg, dr, poly = c
-                wt = inv.sign * tg + inv.shift
-                wp = [inv.sign * v + inv.shift for v in poly]
-                if mod:
-                    wt %= mod
-                    wp = [v % mod for v in wp]
-                cs.append((wt, inv.sign * dr, tuple(sorted(wp))))
+                if circle:
+                    cs.append(((sg * tg + sh) % m, sg * dr, tuple(sorted([(sg * v + sh) % m for v in poly]))))
+                else:
+                    cs.append((sg * tg + sh, sg * dr, tuple(sorted([sg * v + sh for v in poly]))))
             out.append(tuple(cs))
         return tuple(out)
 
@@ -165,6 +226,9 @@ class CachedOracle:
             v = self._dstar.get(canon)
             if v is None:
                 v = _dstar(self.spec, canon)
+                self._dstar[canon] = v
+            if len(self._dstar) >= self.max_exact:
+                self._dstar.clear()
                 self._dstar[canon] = v
             self._dstar[key] = v
         return v

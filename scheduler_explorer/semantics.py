@@ -37,6 +37,7 @@ grid (a robot can be stopped only on ticks).
 from __future__ import annotations
 
 from dataclasses import dataclass
+import struct
 from itertools import combinations, product
 from typing import Iterator
 
@@ -211,3 +212,173 @@ def _round(sem, state, subset, picks, ks) -> Transition:
             break
     commits = tuple((i, t, poly) for i, (t, d, poly) in zip(subset, picks))
     return Transition(tuple(steps), tuple(new), moved, commits, collision, tuple(subset))
+
+
+# --- compact ASYNC encoding (same semantics as ``_async``, on packed ints) ----
+#
+# A robot ``(pos, target, direction, moved)`` is the integer
+#     code = ((pos * T + target + 1) * 3 + direction + 1) * (delta + 1) + moved
+# (T = number of positions + 1), which orders codes exactly as the tuples are
+# ordered.  A state sorted by robot (which is what the reduction stores) is the
+# integer with robot 0's code in the most significant W bits, so integers
+# compare as the sorted tuples do.  ``AsyncCodec.expand`` yields the successors
+# of ``_async`` in the same order, already sorted: a move keeps the cyclic
+# order (it cannot pass a robot without colliding), so only a step across
+# tick 0 rotates the tuple, and only a collision needs a sort.
+
+SELF, LOOK, MOVE, STOP = 0, 1, 2, 3
+
+_TABLES: dict = {}
+
+
+def _code_tables(m: int, circle: bool, delta: int):
+    key = (m, circle, delta)
+    got = _TABLES.get(key)
+    if got is None:
+        npos = m if circle else m + 1
+        T = npos + 1
+        D1 = delta + 1
+        X, TG, DR, MV = [], [], [], []
+        for x in range(npos):
+            for t1 in range(T):
+                for d1 in range(3):
+                    for mv in range(D1):
+                        X.append(x)
+                        TG.append(t1 - 1)
+                        DR.append(d1 - 1)
+                        MV.append(mv)
+        idle = tuple(((x * T) * 3 + 1) * D1 for x in range(npos))
+        got = _TABLES[key] = (tuple(X), tuple(TG), tuple(DR), tuple(MV), idle, T, D1)
+    return got
+
+
+class AsyncCodec:
+    """Packed encoding of ASYNC states of ``n`` robots (see the comment above)."""
+
+    _CACHE: dict = {}
+
+    @classmethod
+    def get(cls, sem: Semantics, n: int) -> "AsyncCodec":
+        key = (sem.ticks, sem.circle, sem.delta, sem.rigid, n)
+        c = cls._CACHE.get(key)
+        if c is None:
+            c = cls._CACHE[key] = cls(sem, n)
+        return c
+
+    def __init__(self, sem: Semantics, n: int):
+        m, circle, delta = sem.ticks, sem.circle, sem.delta
+        self.m, self.circle, self.delta, self.rigid, self.n = m, circle, delta, sem.rigid, n
+        self.X, self.TG, self.DR, self.MV, self.IDLE, T, D1 = _code_tables(m, circle, delta)
+        self.T, self.D1 = T, D1
+        self.K3 = 3 * D1  # one target step
+        self.XS = T * self.K3  # one position step
+        # 16 (or 32) bits a robot, so that packing is one struct call.
+        wide = len(self.X) > 1 << 16
+        self.W = W = 32 if wide else 16
+        self.FIELD = (1 << W) - 1
+        self.SH = tuple(W * (n - 1 - k) for k in range(n))
+        self.NBYTES = n * W // 8
+        st = struct.Struct(">" + ("I" if wide else "H") * n)
+        self._pack, self._unpack = st.pack, st.unpack
+        self.BIT = tuple(1 << x for x in self.X)
+        self.IS_IDLE = tuple(1 if t < 0 else 0 for t in self.TG)
+        self._transforms: dict = {}
+
+    def code(self, r) -> int:
+        x, tg, d, mv = r
+        return ((x * self.T + tg + 1) * 3 + d + 1) * self.D1 + mv
+
+    def robot(self, c: int) -> tuple:
+        return (self.X[c], self.TG[c], self.DR[c], self.MV[c])
+
+    def pack_codes(self, codes) -> int:
+        return int.from_bytes(self._pack(*codes), "big")
+
+    def pack(self, state) -> int:
+        """A state sorted by robot (a canonical state) as an integer."""
+        return self.pack_codes(sorted(self.code(r) for r in state))
+
+    def codes(self, s: int) -> tuple[int, ...]:
+        return self._unpack(s.to_bytes(self.NBYTES, "big"))
+
+    def unpack(self, s: int) -> tuple:
+        X, TG, DR, MV = self.X, self.TG, self.DR, self.MV
+        return tuple((X[c], TG[c], DR[c], MV[c]) for c in self.codes(s))
+
+    def transform_table(self, sign: int, shift: int) -> tuple[int, ...]:
+        """code -> code of the robot's image under x -> sign * x + shift."""
+        key = (sign, shift)
+        tbl = self._transforms.get(key)
+        if tbl is None:
+            m, circle = self.m, self.circle
+            out = []
+            for c in range(len(self.X)):
+                x, tg, d, mv = self.X[c], self.TG[c], self.DR[c], self.MV[c]
+                if circle:
+                    x2 = (sign * x + shift) % m
+                    tg2 = -1 if tg < 0 else (sign * tg + shift) % m
+                else:
+                    x2 = sign * x + shift
+                    tg2 = -1 if tg < 0 else sign * tg + shift
+                if 0 <= x2 < len(self.IDLE) and -1 <= tg2 < self.T - 1:
+                    out.append(((x2 * self.T + tg2 + 1) * 3 + d * sign + 1) * self.D1 + mv)
+                else:
+                    out.append(-1)  # not a code of a state of this domain
+            tbl = self._transforms[key] = tuple(out)
+        return tbl
+
+    def expand(self, s: int, codes, mask: int, choices) -> list[tuple]:
+        """Successors of the sorted state ``s`` in ``_async``'s order, as tuples:
+
+        ``(SELF, i)`` a null Look; ``(LOOK, i, next, target, polygon)``;
+        ``(MOVE, i, next, to, hit, next_mask)`` with ``hit`` the robot met or -1;
+        ``(STOP, i, next)``.  ``next`` is sorted; ``choices`` are the oracle's
+        (per sorted robot) for the positions of ``s``, whose bit set is ``mask``.
+        """
+        X, TG, DR, MV, IDLE, SH = self.X, self.TG, self.DR, self.MV, self.IDLE, self.SH
+        K3, D1, XS, delta, rigid = self.K3, self.D1, self.XS, self.delta, self.rigid
+        m, circle = self.m, self.circle
+        out = []
+        append = out.append
+        for i, c in enumerate(codes):
+            tg = TG[c]
+            if tg < 0:
+                for ch in choices[i]:
+                    if ch is None:
+                        append((SELF, i))
+                    else:
+                        t, d, poly = ch
+                        append((LOOK, i, s + (((t + 1) * K3 + d * D1) << SH[i]), t, poly))
+                continue
+            x = X[c]
+            d = DR[c]
+            y = x + d
+            wrapped = False
+            if circle:
+                if y == m:
+                    y, wrapped = 0, True
+                elif y < 0:
+                    y, wrapped = m - 1, True
+            if y == tg:
+                nc = IDLE[y]
+            else:
+                nc = c + (y - x) * XS + (1 if MV[c] < delta else 0)
+            ybit = 1 << y
+            if mask & ybit:
+                hit = next(k for k, ck in enumerate(codes) if k != i and X[ck] == y)
+                lst = list(codes)
+                lst[i] = nc
+                lst.sort()
+                nxt = self.pack_codes(lst)
+            else:
+                hit = -1
+                if not wrapped:
+                    nxt = s + ((nc - c) << SH[i])
+                elif d == 1:  # the last robot steps from m-1 to 0: it becomes the first
+                    nxt = (nc << SH[0]) | (s >> self.W)
+                else:  # the first robot steps from 0 to m-1: it becomes the last
+                    nxt = ((s & ((1 << SH[0]) - 1)) << self.W) | nc
+            append((MOVE, i, nxt, y, hit, mask ^ (1 << x) ^ ybit))
+            if not rigid and MV[c] >= delta:
+                append((STOP, i, s + ((IDLE[x] - c) << SH[i])))
+        return out
