@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
-import sys
 import time
 
 from model.errors import InputError
@@ -141,7 +140,6 @@ def run(args, out, err) -> int:
     expect = load_expect(args.expect) if args.expect else None
     settings = settings_from_args(args, "circle")
     progress = Progress(err, not args.quiet)
-    argv = [a for a in (sys.argv[1:] if hasattr(sys, "argv") else [])]
     res = run_check(n, ticks, seg, settings, jobs=args.jobs, proofs=not args.no_proofs, timeout=args.timeout,
                     progress=progress, mapper_factory=_mapper_factory(args))
     resolved = (["check", "--n", str(n), "--ticks", str(ticks), "--segment-length", str(seg), "--scheduler", settings.scheduler,
