@@ -43,6 +43,13 @@ class _DaskMapper:
             yield from fut.result()
 
 
+def _ignore_sigint():
+    """Workers leave Ctrl-C to the parent, which stops the sweep and reports what finished."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _run_batch(fn, batch):
     return [fn(x) for x in batch]
 
@@ -60,8 +67,12 @@ def make_mapper(jobs: int = 1, backend: str = "process", address: str | None = N
             return
         from concurrent.futures import ProcessPoolExecutor
 
-        with ProcessPoolExecutor(max_workers=jobs) as ex:
+        ex = ProcessPoolExecutor(max_workers=jobs, initializer=_ignore_sigint)
+        try:
             yield _PoolMapper(ex, chunksize)
+        finally:
+            # After Ctrl-C the caller keeps what finished; do not wait for the rest.
+            ex.shutdown(wait=True, cancel_futures=True)
         return
     if backend != "dask":
         raise InputError(f"unknown backend '{backend}' (known: process, dask)")

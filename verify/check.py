@@ -71,6 +71,12 @@ Z3_ORDER = ("r-2:value", "r-02", "thm-main:I3", "l-8", "thm-main:I2", "lemma-8",
             "r-2", "l-3", "thm-main:I4", "lem:n-robots", "l-4", "thm-main:I6", "r-1")
 
 
+def _ignore_sigint():
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _z3_claim(cid, n, timeout):
     from proofs import run_claims
 
@@ -89,7 +95,7 @@ def run_check(n: int, ticks: int, segment_length: int, settings: ExploreSettings
     t0 = time.perf_counter()
     # The solver runs in worker processes while this one explores: two by
     # default, since the exploration itself is mostly the faster part.
-    pool = ProcessPoolExecutor(max_workers=max(2, jobs)) if proofs else None
+    pool = ProcessPoolExecutor(max_workers=max(2, jobs), initializer=_ignore_sigint) if proofs else None
     z3_futures = [pool.submit(_z3_claim, cid, n, timeout) for cid in _z3_ids()] if pool else []
     try:
         for ring in all_rings(n, ticks):
@@ -126,6 +132,10 @@ def run_check(n: int, ticks: int, segment_length: int, settings: ExploreSettings
         res.interrupted = True
     finally:
         if pool is not None:
+            if res.interrupted:
+                # Ctrl-C: the solver workers ignore SIGINT (no tracebacks); end them now.
+                for proc in list(getattr(pool, "_processes", {}).values()):
+                    proc.terminate()
             pool.shutdown(wait=not res.interrupted, cancel_futures=True)
     res.claims = decide_claims(res, proofs)
     res.seconds["total"] = time.perf_counter() - t0
