@@ -268,21 +268,49 @@ def all_rings(n: int, m: int) -> list[Ring]:
     """Every configuration of n robots on m ticks, one per rotation/reflection class.
 
     Sorted by canonical position tuple, so sweeps are deterministic.
-    """
-    from itertools import combinations
 
+    The canonical form (``Ring.canonical``) is the configuration with a robot
+    at 0 whose gap sequence is the smallest of the 2n rotations and reversed
+    rotations (comparing positions from 0 is comparing gaps), so the classes
+    are the gap sequences (compositions of m into n parts) that are the
+    smallest of their rotations and reversals.  Such a sequence starts with
+    its smallest gap, which prunes the enumeration; generating the gaps in
+    lexicographic order yields the classes already sorted.
+    """
     if m % n:
         raise InputError(f"n = {n} does not divide the tick count {m}")
-    seen = set()
+    if n < 2:
+        return [Ring(m, tuple(range(n)))] if n == 1 else []
     out = []
-    # Every class has a member with a robot at 0, and the canonical form has one.
-    for rest in combinations(range(1, m), n - 1):
-        r = Ring(m, (0,) + rest)
-        c = r.canonical()
-        if c.positions not in seen:
-            seen.add(c.positions)
-            out.append(c)
-    out.sort(key=lambda r: r.positions)
+    gaps = [0] * n
+
+    def minimal() -> bool:
+        g = tuple(gaps)
+        g2 = g + g
+        r = g[::-1]
+        r2 = r + r
+        for i in range(n):
+            if g2[i:i + n] < g or r2[i:i + n] < g:
+                return False
+        return True
+
+    def rec(k: int, rest: int, lo: int) -> None:
+        left = n - k  # parts still to choose, each >= lo
+        if left == 1:
+            gaps[k] = rest
+            if minimal():
+                pos = [0]
+                for d in gaps[:-1]:
+                    pos.append(pos[-1] + d)
+                out.append(Ring(m, tuple(pos)))
+            return
+        for g in range(lo, rest - lo * (left - 1) + 1):
+            gaps[k] = g
+            rec(k + 1, rest - g, lo)
+
+    for g0 in range(1, m // n + 1):
+        gaps[0] = g0
+        rec(1, m - g0, g0)
     return out
 
 

@@ -181,7 +181,7 @@ def explore_with(start: tuple[int, ...], settings: ExploreSettings, sem: Semanti
     d_start = oracle.d_star(start)
     allowed = set(polys[0]) if len(polys) == 1 else None
     if COMPACT and sem.scheduler == "async" and settings.reduction == "fast" and isinstance(oracle, CachedOracle):
-        if kernel() == "numba" and len(start) <= 30 and m + 2 < 63:
+        if kernel() == "numba" and len(start) <= 30 and m + 2 < 63 and _BitCodes.get(m, circle, sem.delta).CB * len(start) <= 128:
             return _explore_async_compiled(start, settings, sem, oracle, polys, group, canon, d_start, allowed)
         return _explore_async_compact(start, settings, sem, oracle, polys, group, canon, d_start, allowed)
 
@@ -620,6 +620,63 @@ def _scc_labels_py(n_nodes: int, flat: array) -> list[int]:
     return label
 
 
+def _components_with_cycles(label, flat: array):
+    """[(nodes, edges)] of the SCCs with at least two nodes, by smallest node.
+
+    Nodes ascending, edges (src != dst, inside the component) in exploration order.
+    """
+    if _np is not None:
+        lab = _np.asarray(label, _np.int64)
+        if not len(lab):
+            return []
+        cnt = _np.bincount(lab)
+        if not (cnt >= 2).any():
+            return []
+        keep = cnt[lab] >= 2
+        nodes_all = _np.flatnonzero(keep)
+        e = _np.frombuffer(flat, _np.int32).reshape(-1, 3) if isinstance(flat, array) else flat
+        src, dst = e[:, 0].astype(_np.int64), e[:, 1].astype(_np.int64)
+        sel = _np.flatnonzero(keep[src] & (lab[src] == lab[dst]) & (src != dst))
+        by_lab_n = nodes_all[_np.argsort(lab[nodes_all], kind="stable")]
+        by_lab_e = sel[_np.argsort(lab[src[sel]], kind="stable")]
+        out = []
+        n_lab = lab[by_lab_n]
+        e_lab = lab[src[by_lab_e]]
+        n_cuts = _np.flatnonzero(_np.diff(n_lab)) + 1
+        e_bounds = {}
+        if len(by_lab_e):
+            e_cuts = _np.flatnonzero(_np.diff(e_lab)) + 1
+            starts = _np.concatenate(([0], e_cuts))
+            ends = _np.concatenate((e_cuts, [len(by_lab_e)]))
+            for s0, s1 in zip(starts.tolist(), ends.tolist()):
+                e_bounds[int(e_lab[s0])] = (s0, s1)
+        for chunk in _np.split(by_lab_n, n_cuts):
+            lb = int(lab[chunk[0]])
+            s0, s1 = e_bounds.get(lb, (0, 0))
+            ed = by_lab_e[s0:s1]
+            out.append((chunk.tolist(), list(zip(src[ed].tolist(), dst[ed].tolist()))))
+        out.sort(key=lambda ce: ce[0][0])
+        return out
+    label = list(label)
+    size: dict[int, int] = {}
+    for lb in label:
+        size[lb] = size.get(lb, 0) + 1
+    big = {lb for lb, k in size.items() if k >= 2}
+    if not big:
+        return []
+    nodes: dict[int, list[int]] = {lb: [] for lb in big}
+    for v, lb in enumerate(label):
+        if lb in big:
+            nodes[lb].append(v)
+    comp_edges: dict[int, list[tuple[int, int]]] = {lb: [] for lb in big}
+    for a, b in zip(flat[0::3], flat[1::3]):
+        if a != b:
+            la = label[a]
+            if la in big and la == label[b]:
+                comp_edges[la].append((a, b))
+    return sorted(((nodes[lb], comp_edges[lb]) for lb in big), key=lambda ce: ce[0][0])
+
+
 def _fair_cycle_in_components(label, flat: array, states, canon, sem, oracle, start):
     """``_find_fair_cycle`` given the SCC labels: networkx sees only the components with a cycle.
 
@@ -627,37 +684,22 @@ def _fair_cycle_in_components(label, flat: array, states, canon, sem, oracle, st
     edges in exploration order, which is how ``g.subgraph(comp)`` of the whole
     graph presents them, so the covering walks are the same.
     """
-    label = list(label) if not isinstance(label, list) else label
-    size: dict[int, int] = {}
-    for lab in label:
-        size[lab] = size.get(lab, 0) + 1
-    big = {lab for lab, k in size.items() if k >= 2}
-    if not big:
+    comps = _components_with_cycles(label, flat)
+    if not comps:
         return None
     import networkx as nx
 
     from scheduler_explorer.trace import lift_cycle
 
-    nodes: dict[int, list[int]] = {lab: [] for lab in big}
-    for v, lab in enumerate(label):
-        if lab in big:
-            nodes[lab].append(v)
-    comp_edges: dict[int, list[tuple[int, int]]] = {lab: [] for lab in big}
-    for a, b in zip(flat[0::3], flat[1::3]):
-        if a != b:
-            la = label[a]
-            if la in big and la == label[b]:
-                comp_edges[la].append((a, b))
-    for lab in sorted(big, key=lambda lab: nodes[lab][0]):
-        comp = nodes[lab]
+    for comp, edges in comps:
         g = nx.DiGraph()
         g.add_nodes_from(comp)
-        g.add_edges_from(comp_edges[lab])
+        g.add_edges_from(edges)
         walk = _covering_walk(g, comp[0])
         lifted = lift_cycle(states, walk, canon, sem, oracle, start, None)
         if lifted is not None and lifted["fair"]:
             return Violation("terminates", walk[0], None, {
-                "text": f"a fair cycle of {len(lifted['steps'])} steps through {len(comp)} states never reaches a regular n-gon",
+                "text": f"a fair cycle of {lifted['cycle_steps']} steps through {len(comp)} states never reaches a regular n-gon",
                 "cycle_states": len(comp)}, cycle=walk)
     return None
 
@@ -705,57 +747,86 @@ if _nb is not None:
         return k
 
     @_njit
-    def _k_cand(gaps, n, k, j):
-        i = k // 2
-        if k % 2 == 0:
-            return gaps[(i + j) % n]
-        return gaps[(i - 1 - j) % n]
+    def _k_canon(mask, n, m, circle, pos, gr, canon):
+        """``_k_canon_pos`` of the configuration with bit set ``mask``."""
+        _k_mask_positions(mask, n, pos)
+        return _k_canon_pos(pos, n, m, circle, gr, canon)
 
     @_njit
-    def _k_canon(mask, n, m, circle, pos, gaps, canon):
-        """Canonical bit set of the configuration ``mask`` and the transform onto it (as oracle._canon)."""
-        _k_mask_positions(mask, n, pos)
+    def _k_canon_pos(pos, n, m, circle, gr, canon):
+        """Canonical bit set of the configuration ``mask``, the transform onto it (as oracle._canon)
+        and the anchor: canonical robot k is robot (anchor + sign * k) mod n of the configuration.
+
+        Circle: the first smallest of the 2n candidate gap sequences (robot i
+        clockwise, then counter-clockwise, for i = 0..n-1), read from ``gr`` =
+        gaps twice then reversed gaps twice, exactly as ``ring_canonical``.
+        """
         if circle:
+            n2 = 2 * n
             for i in range(n):
-                gaps[i] = (pos[(i + 1) % n] - pos[i]) % m
-            best = 0
-            for k in range(1, 2 * n):
+                g = pos[i + 1] - pos[i] if i < n - 1 else pos[0] - pos[n - 1] + m
+                gr[i] = g
+                gr[i + n] = g
+                gr[n2 + n - 1 - i] = g  # reversed gaps: rg[k] = gaps[n-1-k]
+                gr[n2 + n2 - 1 - i] = g
+            best = 0  # offset of the best candidate in gr
+            best_k = 0
+            for k in range(1, n2):
+                i = k >> 1
+                if k & 1:
+                    off = n2 + (n - i if i else 0)
+                else:
+                    off = i
                 for j in range(n):
-                    a = _k_cand(gaps, n, k, j)
-                    b = _k_cand(gaps, n, best, j)
+                    a = gr[off + j]
+                    b = gr[best + j]
                     if a != b:
                         if a < b:
-                            best = k
+                            best = off
+                            best_k = k
                         break
-            sign = 1 if best % 2 == 0 else -1
-            shift = (-sign * pos[best // 2]) % m
+            sign = 1 if best_k % 2 == 0 else -1
+            anchor = best_k >> 1
+            shift = (-sign * pos[anchor]) % m
+            c = 0
+            cmask = 1
             canon[0] = 0
             for j in range(n - 1):
-                canon[j + 1] = canon[j] + _k_cand(gaps, n, best, j)
-        else:
-            less = False
-            for j in range(n):
-                a = m - pos[n - 1 - j]
-                if a != pos[j]:
-                    less = a < pos[j]
-                    break
-            if less:
-                sign, shift = -1, m
-                for j in range(n):
-                    canon[j] = m - pos[n - 1 - j]
-            else:
-                sign, shift = 1, 0
-                for j in range(n):
-                    canon[j] = pos[j]
-        cmask = 0
+                c += gr[best + j]
+                canon[j + 1] = c
+                cmask |= 1 << c
+            return cmask, sign, shift, anchor
+        less = False
         for j in range(n):
+            a = m - pos[n - 1 - j]
+            if a != pos[j]:
+                less = a < pos[j]
+                break
+        cmask = 0
+        if less:
+            for j in range(n):
+                canon[j] = m - pos[n - 1 - j]
+                cmask |= 1 << canon[j]
+            return cmask, -1, m, n - 1
+        for j in range(n):
+            canon[j] = pos[j]
             cmask |= 1 << canon[j]
-        return cmask, sign, shift
+        return cmask, 1, 0, 0
+
+    @_njit
+    def _k_mix(h):
+        # murmur3's finaliser: every input bit reaches the low bits used as the slot
+        h ^= h >> _np.uint64(33)
+        h *= _np.uint64(0xFF51AFD7ED558CCD)
+        h ^= h >> _np.uint64(33)
+        h *= _np.uint64(0xC4CEB9FE1A85EC53)
+        h ^= h >> _np.uint64(33)
+        return h
 
     @_njit
     def _k_class_lookup(ckeys, cvals, cmask):
         size = ckeys.shape[0]
-        h = (cmask * 0x5851F42D4C957F2D) & (size - 1)
+        h = _np.int64(_k_mix(_np.uint64(cmask)) & _np.uint64(size - 1))
         while True:
             k = ckeys[h]
             if k == cmask:
@@ -767,27 +838,21 @@ if _nb is not None:
     @_njit
     def _k_class_insert(ckeys, cvals, cmask, e):
         size = ckeys.shape[0]
-        h = (cmask * 0x5851F42D4C957F2D) & (size - 1)
+        h = _np.int64(_k_mix(_np.uint64(cmask)) & _np.uint64(size - 1))
         while ckeys[h] != 0 and ckeys[h] != cmask:
             h = (h + 1) & (size - 1)
         ckeys[h] = cmask
         cvals[h] = e
 
     @_njit
-    def _k_world_options(e, sign, shift, n, m, circle, canon, copt_cnt, copt_t, copt_d, wcnt, wt, wd):
-        """The class entry's decisions mapped back onto the world robots (sorted), as CachedOracle.choices."""
+    def _k_world_options(e, sign, shift, anchor, n, m, circle, copt_cnt, copt_t, copt_d, wcnt, wt, wd):
+        """The class entry's decisions mapped back onto the robots of the configuration, as CachedOracle.choices."""
         if circle:
             isg, ish = sign, (-sign * shift) % m
         else:
             isg, ish = sign, shift
-        # world position of canonical robot k; robots sorted by it
-        wpos = _np.empty(n, _np.int64)
         for k in range(n):
-            v = isg * canon[k] + ish
-            wpos[k] = v % m if circle else v
-        order = _np.argsort(wpos)
-        for j in range(n):
-            k = order[j]
+            j = (anchor + sign * k) % n
             c = copt_cnt[e, k]
             wcnt[j] = c
             for o in range(c):
@@ -805,43 +870,64 @@ if _nb is not None:
         h = _np.uint64(14695981039346656037)
         for j in range(n):
             h = (h ^ _np.uint64(row[j])) * _np.uint64(1099511628211)
-        return h
+        return _k_mix(h)
 
     @_njit
-    def _k_find_or_add(S, htab, row, n, ctr, parent, src, max_states):
-        """Index of state ``row`` (added if new); -1 if new and the bound is reached. Second value: added."""
+    def _k_pack(row, n, CB):
+        """The codes of a sorted state as a 128-bit key (two int64 bit patterns)."""
+        hi = _np.uint64(0)
+        lo = _np.uint64(0)
+        sh = _np.uint64(CB)
+        back = _np.uint64(64 - CB)
+        for q in range(n):
+            hi = (hi << sh) | (lo >> back)
+            lo = (lo << sh) | _np.uint64(row[q])
+        return _np.int64(hi), _np.int64(lo)
+
+    @_njit
+    def _k_slot(hi, lo, size):
+        h = _k_mix(_k_mix(_np.uint64(lo)) ^ _np.uint64(hi))
+        return _np.int64(h & _np.uint64(size - 1))
+
+    @_njit
+    def _k_find_or_add(S, htab, row, n, CB, ctr, parent, src, max_states):
+        """Index of state ``row`` (added if new); -1 if new and the bound is reached. Second value: added.
+
+        A slot holds the state's 128-bit key and its index, so a probe reads one place.
+        """
         size = htab.shape[0]
-        h = _k_hash_row(row, n) & _np.uint64(size - 1)
+        hi, lo = _k_pack(row, n, CB)
+        slot = _k_slot(hi, lo, size)
         while True:
-            j = htab[h]
-            if j < 0:
+            v = htab[slot, 2]
+            if v < 0:
                 break
-            same = True
-            for q in range(n):
-                if S[j, q] != row[q]:
-                    same = False
-                    break
-            if same:
-                return j, False
-            h = (h + _np.uint64(1)) & _np.uint64(size - 1)
+            if htab[slot, 1] == lo and htab[slot, 0] == hi:
+                return v, False
+            slot = (slot + 1) & (size - 1)
         ns = ctr[_C_NS]
         if ns >= max_states:
             return -1, False
         for q in range(n):
             S[ns, q] = row[q]
-        htab[h] = ns
+        htab[slot, 0] = hi
+        htab[slot, 1] = lo
+        htab[slot, 2] = ns
         parent[ns] = src
         ctr[_C_NS] = ns + 1
         return ns, True
 
     @_njit
-    def _k_rehash(S, ns, n, htab):
+    def _k_rehash(S, ns, n, CB, htab):
         size = htab.shape[0]
         for j in range(ns):
-            h = _k_hash_row(S[j], n) & _np.uint64(size - 1)
-            while htab[h] >= 0:
-                h = (h + _np.uint64(1)) & _np.uint64(size - 1)
-            htab[h] = j
+            hi, lo = _k_pack(S[j], n, CB)
+            slot = _k_slot(hi, lo, size)
+            while htab[slot, 2] >= 0:
+                slot = (slot + 1) & (size - 1)
+            htab[slot, 0] = hi
+            htab[slot, 1] = lo
+            htab[slot, 2] = j
 
     @_njit
     def _k_sort_row(row, n):
@@ -854,15 +940,37 @@ if _nb is not None:
             row[b + 1] = v
 
     @_njit
-    def _k_canon_state(row, n, gtab, img):
-        """Replace ``row`` (sorted) by its smallest image under the group tables (FastCanonicalizer.canon)."""
-        ng = gtab.shape[0]
+    def _k_canon_state(row, n, m, circle, F, garr, img, best):
+        """Replace ``row`` (sorted) by its smallest image under the group (FastCanonicalizer.canon).
+
+        ``garr`` holds the (sign, shift) of the start's symmetries other than the identity;
+        ``F`` = (shift of x, shift of target + 1, shift of direction + 1, target mask).
+        """
+        ng = garr.shape[0]
         if ng == 0:
             return
-        best = row.copy()
+        SX, ST, SD, TM = F[0], F[1], F[2], F[3]
+        for q in range(n):
+            best[q] = row[q]
         for g in range(ng):
+            sg = garr[g, 0]
+            sh = garr[g, 1]
             for q in range(n):
-                img[q] = gtab[g, row[q]]
+                c = row[q]
+                x = c >> SX
+                tg1 = (c >> ST) & TM
+                d1 = (c >> SD) & 3
+                mv = c & ((1 << SD) - 1)
+                x2 = sg * x + sh
+                if circle:
+                    x2 %= m
+                t2 = 0
+                if tg1:
+                    t2 = sg * (tg1 - 1) + sh
+                    if circle:
+                        t2 %= m
+                    t2 += 1
+                img[q] = (x2 << SX) | (t2 << ST) | (((d1 - 1) * sg + 1) << SD) | mv
             _k_sort_row(img, n)
             for q in range(n):
                 if img[q] != best[q]:
@@ -884,34 +992,23 @@ if _nb is not None:
             ctr[_C_NEED] = c + 1
 
     @_njit
-    def _k_missing(codes, n, m, circle, T, D1, ckeys, cvals, goals_mask, pos, gaps, canon, need, ctr, all_idle_goal_ok):
-        """Add to ``need`` the classes state ``codes`` needs that the table lacks; True if none is missing."""
-        K3 = 3 * D1
-        XS = T * K3
+    def _k_lookups(codes, n, m, circle, F, ckeys, cvals, pos, gr, canon, ment, need, ctr):
+        """Class entries a state needs: ``ment[n]`` its own, ``ment[q]`` after robot q's move (-1: none needed).
+
+        Missing classes go to ``need``; returns False if any is missing.
+        """
+        SX, ST, SD, TM = F[0], F[1], F[2], F[3]
         mask = 0
-        n_idle = 0
         for q in range(n):
-            c = codes[q]
-            mask |= 1 << (c // XS)
-            if (c // K3) % T == 0:
-                n_idle += 1
-        if n_idle == n:
-            for g in range(goals_mask.shape[0]):
-                if goals_mask[g] == mask:
-                    return True
+            mask |= 1 << (codes[q] >> SX)
         ok = True
-        cm, sg, sh = _k_canon(mask, n, m, circle, pos, gaps, canon)
-        if _k_class_lookup(ckeys, cvals, cm) < 0:
-            _k_need(need, ctr, cm)
-            ok = False
         for q in range(n):
+            ment[q] = -1
             c = codes[q]
-            tg1 = (c // K3) % T
-            if tg1 == 0:
+            if (c >> ST) & TM == 0:
                 continue
-            x = c // XS
-            d = (c // D1) % 3 - 1
-            y = x + d
+            x = c >> SX
+            y = x + ((c >> SD) & 3) - 1
             if circle:
                 if y == m:
                     y = 0
@@ -919,26 +1016,45 @@ if _nb is not None:
                     y = m - 1
             if mask & (1 << y):
                 continue  # a collision: no D* needed
-            nm = mask ^ (1 << x) ^ (1 << y)
-            cm, sg, sh = _k_canon(nm, n, m, circle, pos, gaps, canon)
-            if _k_class_lookup(ckeys, cvals, cm) < 0:
+            for r in range(n):
+                pos[r] = codes[r] >> SX
+            pos[q] = y
+            _k_sort_row(pos, n)
+            cm, sg, sh, an = _k_canon_pos(pos, n, m, circle, gr, canon)
+            e = _k_class_lookup(ckeys, cvals, cm)
+            ment[q] = e
+            if e < 0:
                 _k_need(need, ctr, cm)
                 ok = False
         return ok
 
     @_njit
-    def _k_explore(n, m, circle, delta, rigid, T, D1, gtab, allowed, has_allowed, goals_mask, max_states,
+    def _k_is_goal(codes, n, F, goals_mask):
+        mask = 0
+        for q in range(n):
+            c = codes[q]
+            if (c >> F[1]) & F[3] != 0:
+                return False
+            mask |= 1 << (c >> F[0])
+        for g in range(goals_mask.shape[0]):
+            if goals_mask[g] == mask:
+                return True
+        return False
+
+    @_njit
+    def _k_explore(n, m, circle, delta, rigid, F, garr, allowed, has_allowed, goals_mask, max_states,
                    ckeys, cvals, copt_cnt, copt_t, copt_d, cdstar,
                    S, htab, parent, term, loops, E, goals, ctr, vcount, vfirst, need):
-        K3 = 3 * D1
-        XS = T * K3
+        SX, ST, SD, TM, CB = F[0], F[1], F[2], F[3], F[4]
         pos = _np.empty(n, _np.int64)
-        gaps = _np.empty(n, _np.int64)
+        gr = _np.empty(4 * n, _np.int64)
         canon = _np.empty(n, _np.int64)
         codes = _np.empty(n, _np.int64)
         row = _np.empty(n, _np.int64)
         img = _np.empty(n, _np.int64)
-        wcnt = _np.empty(n, _np.int64)
+        best = _np.empty(n, _np.int64)
+        ment = _np.empty(n, _np.int64)
+        wcnt = _np.zeros(n, _np.int64)
         wt = _np.empty((n, 2), _np.int64)
         wd = _np.empty((n, 2), _np.int64)
         cap = S.shape[0]
@@ -949,45 +1065,53 @@ if _nb is not None:
             if term[idx]:
                 idx += 1
                 continue
-            for q in range(n):
-                codes[q] = S[idx, q]
-            # everything this state needs, before it is touched
-            ctr[_C_NEED] = 0
-            if not _k_missing(codes, n, m, circle, T, D1, ckeys, cvals, goals_mask, pos, gaps, canon, need, ctr, True):
-                look = idx + 1
-                while look < ctr[_C_NS] and ctr[_C_NEED] < need.shape[0] // 2 and look < idx + 4096:
-                    if not term[look]:
-                        for q in range(n):
-                            row[q] = S[look, q]
-                        _k_missing(row, n, m, circle, T, D1, ckeys, cvals, goals_mask, pos, gaps, canon, need, ctr, True)
-                    look += 1
-                ctr[_C_IDX] = idx
-                return _K_NEED_CLASS
-            if ctr[_C_NS] + 3 * n + 1 > cap or ctr[_C_NE] + 3 * n + 1 > ecap or ctr[_C_NGOAL] + 1 > gcap:
-                ctr[_C_IDX] = idx
-                return _K_NEED_SPACE
             mask = 0
             n_idle = 0
             for q in range(n):
-                c = codes[q]
-                mask |= 1 << (c // XS)
-                if (c // K3) % T == 0:
+                c = S[idx, q]
+                codes[q] = c
+                mask |= 1 << (c >> SX)
+                if (c >> ST) & TM == 0:
                     n_idle += 1
-            dpos = 0
-            if n_idle == n:
-                is_goal = False
-                for g in range(goals_mask.shape[0]):
-                    if goals_mask[g] == mask:
-                        is_goal = True
-                if is_goal:
-                    goals[ctr[_C_NGOAL]] = idx
-                    ctr[_C_NGOAL] += 1
-                    idx += 1
-                    continue
-            cm, sg, sh = _k_canon(mask, n, m, circle, pos, gaps, canon)
+            if n_idle == n and _k_is_goal(codes, n, F, goals_mask):
+                if ctr[_C_NGOAL] + 1 > gcap:
+                    ctr[_C_IDX] = idx
+                    return _K_NEED_SPACE
+                goals[ctr[_C_NGOAL]] = idx
+                ctr[_C_NGOAL] += 1
+                idx += 1
+                continue
+            # Everything this state needs, before it is touched.
+            ctr[_C_NEED] = 0
+            for q in range(n):
+                pos[q] = codes[q] >> SX
+            cm, sg, sh, an = _k_canon_pos(pos, n, m, circle, gr, canon)
             e = _k_class_lookup(ckeys, cvals, cm)
+            if e < 0:
+                _k_need(need, ctr, cm)
+            ok = _k_lookups(codes, n, m, circle, F, ckeys, cvals, pos, gr, canon, ment, need, ctr)
+            if e < 0 or not ok:
+                look = idx + 1
+                while look < ctr[_C_NS] and ctr[_C_NEED] < need.shape[0] // 2 and look < idx + 4096:
+                    if not term[look]:
+                        amask = 0
+                        for q in range(n):
+                            row[q] = S[look, q]
+                            amask |= 1 << (row[q] >> SX)
+                        if not _k_is_goal(row, n, F, goals_mask):
+                            cm2, sg2, sh2, an2 = _k_canon(amask, n, m, circle, pos, gr, canon)
+                            if _k_class_lookup(ckeys, cvals, cm2) < 0:
+                                _k_need(need, ctr, cm2)
+                            _k_lookups(row, n, m, circle, F, ckeys, cvals, pos, gr, canon, img, need, ctr)
+                    look += 1
+                ctr[_C_IDX] = idx
+                return _K_NEED_CLASS
+            if ctr[_C_NS] + 3 * n + 1 > cap or ctr[_C_NE] + 3 * n + 1 > ecap:
+                ctr[_C_IDX] = idx
+                return _K_NEED_SPACE
+            dpos = 0
             if n_idle:
-                _k_world_options(e, sg, sh, n, m, circle, canon, copt_cnt, copt_t, copt_d, wcnt, wt, wd)
+                _k_world_options(e, sg, sh, an, n, m, circle, copt_cnt, copt_t, copt_d, wcnt, wt, wd)
             if n_idle == n:
                 moving = False
                 for j in range(n):
@@ -1005,7 +1129,7 @@ if _nb is not None:
                 dpos = cdstar[e]
             for i in range(n):
                 c = codes[i]
-                tg1 = (c // K3) % T
+                tg1 = (c >> ST) & TM
                 if tg1 == 0:  # idle: Look
                     for o in range(wcnt[i]):
                         t = wt[i, o]
@@ -1015,9 +1139,9 @@ if _nb is not None:
                         d = wd[i, o]
                         for q in range(n):
                             row[q] = codes[q]
-                        row[i] = c + (t + 1) * K3 + d * D1
-                        _k_canon_state(row, n, gtab, img)
-                        j, added = _k_find_or_add(S, htab, row, n, ctr, parent, idx, max_states)
+                        row[i] = c + ((t + 1) << ST) + (d << SD)
+                        _k_canon_state(row, n, m, circle, F, garr, img, best)
+                        j, added = _k_find_or_add(S, htab, row, n, CB, ctr, parent, idx, max_states)
                         if j < 0:
                             ctr[_C_COMPLETE] = 0
                             ctr[_C_IDX] = idx
@@ -1036,10 +1160,10 @@ if _nb is not None:
                                 vfirst[_P_TI, 3] = t
                                 vfirst[_P_TI, 4] = o
                     continue
-                x = c // XS
+                x = c >> SX
                 tg = tg1 - 1
-                d = (c // D1) % 3 - 1
-                mv = c % D1
+                d = ((c >> SD) & 3) - 1
+                mv = c & ((1 << SD) - 1)
                 y = x + d
                 wrapped = False
                 if circle:
@@ -1050,23 +1174,23 @@ if _nb is not None:
                         y = m - 1
                         wrapped = True
                 if y == tg:
-                    nc = ((y * T) * 3 + 1) * D1
+                    nc = (y << SX) | (1 << SD)
                 else:
-                    nc = c + (y - x) * XS + (1 if mv < delta else 0)
+                    nc = c + ((y - x) << SX) + (1 if mv < delta else 0)
                 for q in range(n):
                     row[q] = codes[q]
                 row[i] = nc
                 hit = -1
                 if mask & (1 << y):
                     for q in range(n):
-                        if q != i and codes[q] // XS == y:
+                        if q != i and codes[q] >> SX == y:
                             hit = q
                             break
                     _k_sort_row(row, n)
                 elif wrapped:
                     _k_sort_row(row, n)
-                _k_canon_state(row, n, gtab, img)
-                j, added = _k_find_or_add(S, htab, row, n, ctr, parent, idx, max_states)
+                _k_canon_state(row, n, m, circle, F, garr, img, best)
+                j, added = _k_find_or_add(S, htab, row, n, CB, ctr, parent, idx, max_states)
                 if j < 0:
                     ctr[_C_COMPLETE] = 0
                     ctr[_C_IDX] = idx
@@ -1088,9 +1212,7 @@ if _nb is not None:
                         vfirst[_P_COLL, 3] = hit
                         vfirst[_P_COLL, 4] = y
                 else:
-                    nm = mask ^ (1 << x) ^ (1 << y)
-                    cm2, sg2, sh2 = _k_canon(nm, n, m, circle, pos, gaps, canon)
-                    after = cdstar[_k_class_lookup(ckeys, cvals, cm2)]
+                    after = cdstar[ment[i]]
                     if dpos - after != 1:
                         vcount[_P_MIN] += 1
                         if vfirst[_P_MIN, 0] < 0:
@@ -1101,9 +1223,9 @@ if _nb is not None:
                 if not rigid and mv >= delta:
                     for q in range(n):
                         row[q] = codes[q]
-                    row[i] = ((x * T) * 3 + 1) * D1
-                    _k_canon_state(row, n, gtab, img)
-                    j, added = _k_find_or_add(S, htab, row, n, ctr, parent, idx, max_states)
+                    row[i] = (x << SX) | (1 << SD)
+                    _k_canon_state(row, n, m, circle, F, garr, img, best)
+                    j, added = _k_find_or_add(S, htab, row, n, CB, ctr, parent, idx, max_states)
                     if j < 0:
                         ctr[_C_COMPLETE] = 0
                         ctr[_C_IDX] = idx
@@ -1192,18 +1314,52 @@ if _nb is not None:
         return label
 
 
+class _BitCodes:
+    """The compiled kernel's robot codes: bit fields x | target + 1 | direction + 1 | moved, most significant first.
+
+    They order robots as the tuples (and ``AsyncCodec``'s codes) do, and decode with shifts.
+    """
+
+    _CACHE: dict = {}
+
+    @classmethod
+    def get(cls, m: int, circle: bool, delta: int) -> "_BitCodes":
+        key = (m, circle, delta)
+        got = cls._CACHE.get(key)
+        if got is None:
+            got = cls._CACHE[key] = cls(m, circle, delta)
+        return got
+
+    def __init__(self, m: int, circle: bool, delta: int):
+        npos = m if circle else m + 1
+        self.SD = max(1, int(delta).bit_length())
+        self.ST = self.SD + 2
+        tb = max(1, npos.bit_length())
+        self.SX = self.ST + tb
+        self.TM = (1 << tb) - 1
+        self.CB = self.SX + max(1, (npos - 1).bit_length())  # bits of a code
+        self.F = _np.array([self.SX, self.ST, self.SD, self.TM, self.CB], _np.int64)
+
+    def code(self, r) -> int:
+        x, tg, d, mv = r
+        return (x << self.SX) | ((tg + 1) << self.ST) | ((d + 1) << self.SD) | mv
+
+    def robot(self, c: int) -> tuple:
+        return (c >> self.SX, ((c >> self.ST) & self.TM) - 1, ((c >> self.SD) & 3) - 1, c & ((1 << self.SD) - 1))
+
+
 class RowStates(Sequence):
     """The reduced states of a compiled exploration: rows of robot codes, decoded on access."""
 
-    def __init__(self, codec: AsyncCodec, rows):
-        self.codec, self.rows = codec, rows
+    def __init__(self, codes: "_BitCodes", rows):
+        self.codes, self.rows = codes, rows
 
     def __len__(self) -> int:
         return len(self.rows)
 
     def _decode(self, row) -> tuple:
-        X, TG, DR, MV = self.codec.X, self.codec.TG, self.codec.DR, self.codec.MV
-        return tuple((X[c], TG[c], DR[c], MV[c]) for c in row)
+        robot = self.codes.robot
+        return tuple(robot(c) for c in row)
 
     def __getitem__(self, k):
         if isinstance(k, slice):
@@ -1312,19 +1468,6 @@ def _fill_classes(oracle, tbl: "_ClassArrays", masks) -> None:
         tbl.add(cm, got, dv)
 
 
-def _np_group_tables(codec: AsyncCodec, group) -> "_np.ndarray":
-    key = tuple((g.sign, g.shift) for g in group)
-    cache = codec.__dict__.setdefault("_np_groups", {})
-    got = cache.get(key)
-    if got is None:
-        if group:
-            got = _np.array([codec.transform_table(g.sign, g.shift) for g in group], _np.int64)
-        else:
-            got = _np.zeros((0, len(codec.X)), _np.int64)
-        cache[key] = got
-    return got
-
-
 def _grow_rows(a, cap, fill=0):
     b = _np.full((cap,) + a.shape[1:], fill, a.dtype)
     b[:len(a)] = a
@@ -1336,14 +1479,14 @@ def _explore_async_compiled(start, settings, sem, oracle, polys, group, canon, d
     spec = sem.spec
     m, circle = spec.ticks, spec.domain == "circle"
     n = len(start)
-    codec = AsyncCodec.get(sem, n)
+    bits = _BitCodes.get(m, circle, sem.delta)
     tbl = _class_arrays(oracle, n)
-    gtab = _np_group_tables(codec, canon.group)
+    garr = _np.array([(g.sign, g.shift) for g in canon.group], _np.int64).reshape(-1, 2)
     goals_mask = _np.array(sorted(_goal_masks(spec, n)), _np.int64)
     allowed_bits = sum(1 << t for t in allowed) if allowed is not None else 0
     cap, ecap, gcap = 256, 1024, 16
     S = _np.zeros((cap, n), _np.int32)
-    htab = _np.full(2 * cap, -1, _np.int64)
+    htab = _np.full((2 * cap, 3), -1, _np.int64)
     parent = _np.zeros(cap, _np.int32)
     term = _np.zeros(cap, _np.int8)
     loops = _np.zeros(cap, _np.int32)
@@ -1353,13 +1496,13 @@ def _explore_async_compiled(start, settings, sem, oracle, polys, group, canon, d
     vcount = _np.zeros(5, _np.int64)
     vfirst = _np.full((5, 6), -1, _np.int64)
     need = _np.zeros(_NEED_MAX, _np.int64)
-    S[0] = sorted(codec.code(r) for r in canon.canon(initial_state(start)))
+    S[0] = sorted(bits.code(r) for r in canon.canon(initial_state(start)))
     parent[0] = -1
-    _k_rehash(S, 1, n, htab)
+    _k_rehash(S, 1, n, bits.CB, htab)
     ctr[_C_NS] = 1
     ctr[_C_COMPLETE] = 1
     while True:
-        status = _k_explore(n, m, circle, sem.delta, sem.rigid, codec.T, codec.D1, gtab, allowed_bits,
+        status = _k_explore(n, m, circle, sem.delta, sem.rigid, bits.F, garr, allowed_bits,
                             allowed is not None, goals_mask, settings.max_states,
                             tbl.ckeys, tbl.cvals, tbl.copt_cnt, tbl.copt_t, tbl.copt_d, tbl.cdstar,
                             S, htab, parent, term, loops, E, goals, ctr, vcount, vfirst, need)
@@ -1371,15 +1514,15 @@ def _explore_async_compiled(start, settings, sem, oracle, polys, group, canon, d
         if ctr[_C_NS] + 3 * n + 1 > len(S):
             cap = 2 * len(S)
             S, parent, term, loops = _grow_rows(S, cap), _grow_rows(parent, cap), _grow_rows(term, cap), _grow_rows(loops, cap)
-            htab = _np.full(2 * cap, -1, _np.int64)
-            _k_rehash(S, int(ctr[_C_NS]), n, htab)
+            htab = _np.full((2 * cap, 3), -1, _np.int64)
+            _k_rehash(S, int(ctr[_C_NS]), n, bits.CB, htab)
         if ctr[_C_NE] + 3 * n + 1 > len(E):
             E = _grow_rows(E, 2 * len(E))
         if ctr[_C_NGOAL] + 1 > len(goals):
             goals = _grow_rows(goals, 2 * len(goals))
     ns, ne = int(ctr[_C_NS]), int(ctr[_C_NE])
     complete = bool(ctr[_C_COMPLETE])
-    states = RowStates(codec, S[:ns])
+    states = RowStates(bits, S[:ns])
     parent_a = array("i", parent[:ns].tobytes())
     flat = array("i", E[:ne].tobytes())
     self_loops = ArrayActorSets(loops[:ns])
@@ -1478,22 +1621,56 @@ def _find_fair_cycle(states, edges, self_loops, terminal, canon, sem, oracle, st
         lifted = lift_cycle(states, walk, canon, sem, oracle, start, index)
         if lifted is not None and lifted["fair"]:
             return Violation("terminates", walk[0], None, {
-                "text": f"a fair cycle of {len(lifted['steps'])} steps through {len(comp)} states never reaches a regular n-gon",
+                "text": f"a fair cycle of {lifted['cycle_steps']} steps through {len(comp)} states never reaches a regular n-gon",
                 "cycle_states": len(comp)}, cycle=walk)
     return None
 
 
 def _covering_walk(sub, entry) -> list[int]:
-    """A closed walk from ``entry`` through every edge of a strongly connected graph."""
-    import networkx as nx
+    """A closed walk from ``entry`` through every edge of a strongly connected graph.
 
+    Greedy: take the smallest unused edge out of the current node; when none
+    is left, go by a shortest path to the nearest node that has one.  The
+    walk is lifted step by step (and possibly several times) to concrete
+    states, so its length is what a fair-cycle check and its trace cost.
+    """
+    from collections import deque
+
+    succ = {v: sorted(sub.successors(v)) for v in sub.nodes()}
+    unused = {v: deque(ws) for v, ws in succ.items() if ws}
+    left = sum(len(q) for q in unused.values())
     walk = [entry]
     cur = entry
-    for (a, b) in sorted(sub.edges()):
-        if cur != a:
-            walk.extend(nx.shortest_path(sub, cur, a)[1:])
-        walk.append(b)
-        cur = b
+    while left:
+        q = unused.get(cur)
+        if q:
+            cur = q.popleft()
+            left -= 1
+            walk.append(cur)
+            continue
+        walk.extend(_bfs_path(succ, cur, lambda v: bool(unused.get(v)))[1:])
+        cur = walk[-1]
     if cur != entry:
-        walk.extend(nx.shortest_path(sub, cur, entry)[1:])
+        walk.extend(_bfs_path(succ, cur, lambda v: v == entry)[1:])
     return walk
+
+
+def _bfs_path(succ, src, goal) -> list[int]:
+    """Shortest path (fewest edges, smallest nodes first) from ``src`` to the nearest node with ``goal``."""
+    prev = {src: None}
+    frontier = [src]
+    while frontier:
+        nxt = []
+        for v in frontier:
+            for w in succ[v]:
+                if w in prev:
+                    continue
+                prev[w] = v
+                if goal(w):
+                    path = [w]
+                    while prev[path[-1]] is not None:
+                        path.append(prev[path[-1]])
+                    return path[::-1]
+                nxt.append(w)
+        frontier = nxt
+    raise AssertionError("graph is not strongly connected")

@@ -1,46 +1,75 @@
-"""Mappers that run a sweep's per-start explorations in parallel.
+"""Parallel ``map`` for sweeps: a local process pool or a Dask cluster.
 
-``run_sweep`` takes any ``map``; results are sorted by start afterwards, so
-order does not matter and every backend gives identical results.
+``make_mapper(jobs, backend, address)`` returns a context manager whose
+``map(fn, iterable)`` yields ``fn(x)`` for every ``x``, in completion order
+(``run_sweep`` sorts the results by start, so the order does not matter)::
 
-* ``process``: a local process pool.  Each worker keeps its decision cache
-  between the starts it is given (``sweep._WORKERS``), so starts are handed
-  out in chunks.
-* ``dask``: Dask distributed, on a running scheduler (``address``) or on a
-  local cluster of ``jobs`` single-threaded worker processes.  Dask rather
-  than Ray: it is pure pip, needs no daemon, has a LocalCluster that tests can
-  start and stop in-process, and its ``Client.map`` is exactly the shape of a
-  sweep (independent tasks, results gathered as they finish).
+    with make_mapper(2) as mp:
+        result = run_sweep(6, 24, settings, mapper=mp.map)
+
+Both backends send the work in small chunks (a sweep's starts differ by
+orders of magnitude in size, so big chunks would leave a worker idle), and
+every worker process keeps its decision cache between chunks
+(``sweep._WORKERS``).  Results are identical to ``jobs=1``: every start is
+explored the same way, whatever process explores it.
+
+Sweeps get one more thing.  When ``fn`` is ``sweep.explore_one``, the
+mapper first computes the algorithm's decisions and D* for the classes of
+all the starts in parallel (each class once, in some worker), merges them,
+and gives the whole table to every worker before the exploration starts.
+Without it each worker would recompute the decisions of most classes
+itself (a start's executions visit configurations of many classes), and
+that computation is a large share of a sweep once the exploration is
+compiled.  The table is only a cache: a worker that misses a class
+computes it as it would anyway, so results cannot depend on it.
+
+Backends:
+
+* ``"process"``: ``concurrent.futures.ProcessPoolExecutor`` with ``jobs``
+  processes (``fork`` where available, so workers inherit the table).
+* ``"dask"``: ``dask.distributed.Client(address)`` for a running scheduler,
+  or, with ``address=None``, a ``LocalCluster`` of worker processes with one
+  thread each (2 workers, or ``jobs`` when larger); the table is
+  broadcast with ``Client.scatter``.
+
+Why Dask and not Ray: Dask's distributed scheduler is pure Python and
+installs from PyPI with pip alone (``dask[distributed]``, the optional
+``distributed`` dependency), with no native daemon, object store or
+dashboard to start; ``LocalCluster`` gives real worker processes on one
+machine, which is what the tests use, and the same code talks to a remote
+cluster by address.  Ray is heavier (a native runtime, a large wheel, a
+shared-memory object store, its own process supervisor) for a workload that
+is just a map of independent, CPU-bound, picklable tasks.
 """
 
 from __future__ import annotations
 
-import contextlib
+import itertools
+import multiprocessing
+import os
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
 from model.errors import InputError
 
+BACKENDS = ("process", "dask")
 
-class _PoolMapper:
-    def __init__(self, executor, chunksize: int):
-        self.executor, self.chunksize = executor, chunksize
-
-    def map(self, fn, items):
-        return self.executor.map(fn, items, chunksize=self.chunksize)
+# The decision table a worker got from the mapper (installed into its oracle
+# by ``_install``); in a forked pool it is inherited from the parent.
+_TABLE: dict | None = None
+_INSTALLED: set = set()
 
 
-class _DaskMapper:
-    def __init__(self, client, batch: int):
-        self.client, self.batch = client, batch
-
-    def map(self, fn, items):
-        from dask.distributed import as_completed
-
-        items = list(items)
-        # Batches of starts per task, so each worker's decision cache is reused.
-        batches = [items[k:k + self.batch] for k in range(0, len(items), self.batch)]
-        futures = self.client.map(_run_batch, [fn] * len(batches), batches, pure=False)
-        for fut in as_completed(futures):
-            yield from fut.result()
+def make_mapper(jobs: int = 1, backend: str = "process", address: str | None = None, chunksize: int | None = None):
+    """A context manager with ``map(fn, iterable)``; see the module docstring."""
+    if jobs < 1:
+        raise InputError(f"--jobs must be at least 1, got {jobs}")
+    if backend not in BACKENDS:
+        raise InputError(f"unknown backend '{backend}' (known: {', '.join(BACKENDS)})")
+    if backend == "dask":
+        return DaskMapper(jobs, address, chunksize)
+    if jobs == 1:
+        return SerialMapper()
+    return ProcessMapper(jobs, chunksize)
 
 
 def _ignore_sigint():
@@ -50,44 +79,269 @@ def _ignore_sigint():
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def _run_batch(fn, batch):
-    return [fn(x) for x in batch]
+def _fresh_worker():
+    """Pool initializer: ignore Ctrl-C, and forget decision caches a forked worker inherited from the parent."""
+    from scheduler_explorer import sweep
+
+    _ignore_sigint()
+    sweep._WORKERS.clear()
+    _INSTALLED.clear()
 
 
-@contextlib.contextmanager
-def make_mapper(jobs: int = 1, backend: str = "process", address: str | None = None, chunksize: int = 16):
-    """A context manager yielding an object with ``map(fn, items)`` for ``run_sweep``."""
-    if jobs < 1:
-        raise InputError(f"--jobs must be at least 1, got {jobs}")
-    if backend == "process":
-        if jobs == 1:
-            class _Serial:
-                map = staticmethod(map)
-            yield _Serial()
-            return
-        from concurrent.futures import ProcessPoolExecutor
+# --- what the workers run -------------------------------------------------------
 
-        ex = ProcessPoolExecutor(max_workers=jobs, initializer=_ignore_sigint)
+
+def _is_sweep_task(fn) -> bool:
+    from scheduler_explorer import sweep
+
+    return fn is sweep.explore_one
+
+
+def _worker(key: dict, ticks: int, with_traces: bool):
+    """This process's sweep worker for (key, ticks, with_traces), as ``sweep.explore_one`` keeps it."""
+    from scheduler_explorer import sweep
+
+    wk = (repr(sorted(key.items())), ticks, with_traces)
+    w = sweep._WORKERS.get(wk)
+    if w is None:
+        sweep._WORKERS.clear()
+        w = sweep._WORKERS[wk] = sweep._Worker(key, ticks, with_traces)
+    return w
+
+
+def _class_facts_chunk(args):
+    """Decisions and D* of the classes of some starts: {canonical positions: (choices, d_star)}."""
+    key, ticks, with_traces, starts = args
+    w = _worker(key, ticks, with_traces)
+    oracle = w.oracle
+    out = {}
+    if not hasattr(oracle, "class_facts"):
+        return out  # the naive oracle caches nothing
+    for p in starts:
+        canon, _ = oracle._canon(tuple(sorted(p)))
+        out[canon] = oracle.class_facts(canon)
+    return out
+
+
+def _install(key: dict, ticks: int, with_traces: bool, table: dict | None, tag) -> None:
+    if table is None or tag in _INSTALLED:
+        return
+    oracle = _worker(key, ticks, with_traces).oracle
+    if hasattr(oracle, "class_facts"):
+        for canon, (choices, dv) in table.items():
+            oracle._choices.setdefault(canon, choices)
+            oracle._dstar.setdefault(canon, dv)
+    _INSTALLED.add(tag)
+
+
+def _run_chunk(fn, items, table=None, tag=None):
+    """``[fn(x) for x in items]`` in a worker; a sweep chunk first installs the shared table."""
+    if tag is not None:
+        key, ticks, _, with_traces = items[0]
+        _install(key, ticks, with_traces, table if table is not None else _TABLE, tag)
+    return [fn(x) for x in items]
+
+
+def _chunks(items: list, size: int) -> list[list]:
+    return [items[i:i + size] for i in range(0, len(items), size)]
+
+
+def _chunk_size(n_items: int, jobs: int, chunksize: int | None) -> int:
+    if chunksize:
+        return max(1, chunksize)
+    # many more chunks than workers: sizes of starts are very uneven
+    return max(1, min(16, n_items // (jobs * 32) or 1))
+
+
+def _sweep_groups(items: list) -> dict:
+    """Sweep tasks grouped by (settings key, ticks, with_traces): {group: (key, ticks, with_traces, starts)}."""
+    groups: dict = {}
+    for key, ticks, positions, with_traces in items:
+        g = (repr(sorted(key.items())), ticks, with_traces)
+        if g not in groups:
+            groups[g] = (key, ticks, with_traces, [])
+        groups[g][3].append(positions)
+    return groups
+
+
+class SerialMapper:
+    """``jobs=1`` with the process backend: the built-in map, in this process."""
+
+    jobs = 1
+    backend = "process"
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+    def close(self) -> None:
+        pass
+
+    def map(self, fn, iterable):
+        return map(fn, iterable)
+
+
+class ProcessMapper:
+    """A process pool; see the module docstring."""
+
+    backend = "process"
+
+    def __init__(self, jobs: int, chunksize: int | None = None):
+        self.jobs = jobs
+        self.chunksize = chunksize
+        methods = multiprocessing.get_all_start_methods()
+        self._ctx = multiprocessing.get_context("fork" if "fork" in methods else None)
+        self._pool: ProcessPoolExecutor | None = None
+        self._tags = itertools.count()
+        self._interrupted = False
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close(cancel=exc[0] is not None or self._interrupted)
+        return False
+
+    def _new_pool(self, table=None):
+        self.close()
+        global _TABLE
+        if self._ctx.get_start_method() == "fork":
+            _TABLE = table  # inherited by the forked workers, not pickled
+            self._pool = ProcessPoolExecutor(self.jobs, mp_context=self._ctx, initializer=_fresh_worker)
+        else:
+            self._pool = ProcessPoolExecutor(self.jobs, mp_context=self._ctx, initializer=_set_table, initargs=(table,))
+        return self._pool
+
+    def close(self, cancel: bool = False) -> None:
+        """Shut the pool down; after Ctrl-C (``cancel``) end the workers instead of waiting for them."""
+        global _TABLE
+        if self._pool is not None:
+            if cancel:
+                for proc in list(getattr(self._pool, "_processes", {}).values()):
+                    proc.terminate()
+            self._pool.shutdown(wait=not cancel, cancel_futures=True)
+            self._pool = None
+        _TABLE = None
+
+    def _stream(self, pool, fn, chunks, table=None, tag=None):
+        """Results of every chunk as they complete, keeping at most a few chunks per worker queued."""
+        pending = set()
+        it = iter(chunks)
+        limit = 4 * self.jobs
         try:
-            yield _PoolMapper(ex, chunksize)
+            for ch in it:
+                pending.add(pool.submit(_run_chunk, fn, ch, table, tag))
+                if len(pending) >= limit:
+                    done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                    for f in done:
+                        yield from f.result()
+            while pending:
+                done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for f in done:
+                    yield from f.result()
+        except KeyboardInterrupt:
+            self._interrupted = True
+            raise
         finally:
-            # After Ctrl-C the caller keeps what finished; do not wait for the rest.
-            ex.shutdown(wait=True, cancel_futures=True)
-        return
-    if backend != "dask":
-        raise InputError(f"unknown backend '{backend}' (known: process, dask)")
-    try:
-        from dask.distributed import Client, LocalCluster
-    except ImportError:
-        raise InputError("the dask backend needs dask[distributed]: pip install 'minsum-verify[distributed]'") from None
-    if address:
+            for f in pending:
+                f.cancel()
+
+    def map(self, fn, iterable):
+        items = list(iterable)
+        if not items:
+            return
+        size = _chunk_size(len(items), self.jobs, self.chunksize)
+        if not _is_sweep_task(fn):
+            pool = self._pool or self._new_pool()
+            yield from self._stream(pool, fn, _chunks(items, size))
+            return
+        # Sweep: the decision table of all the starts' classes first, in parallel.
+        pool = self._new_pool()
+        table: dict = {}
+        for key, ticks, with_traces, starts in _sweep_groups(items).values():
+            wchunks = [(key, ticks, with_traces, ch) for ch in _chunks(starts, max(1, len(starts) // (8 * self.jobs) or 1))]
+            for part in pool.map(_class_facts_chunk, wchunks):
+                table.update(part)
+        # Then the exploration, in fresh workers that start with the whole table.
+        pool = self._new_pool(table)
+        tag = f"table-{os.getpid()}-{next(self._tags)}"
+        yield from self._stream(pool, fn, _chunks(items, size), None, tag)
+
+
+def _set_table(table) -> None:
+    global _TABLE
+    _fresh_worker()
+    _TABLE = table
+
+
+class DaskMapper:
+    """A Dask distributed client (given address) or a local cluster; see the module docstring."""
+
+    backend = "dask"
+
+    def __init__(self, jobs: int = 1, address: str | None = None, chunksize: int | None = None):
         try:
-            client = Client(address, timeout="10s")
-        except OSError as e:
-            raise InputError(f"cannot reach the Dask scheduler at {address}: {e}") from None
-        with client:
-            yield _DaskMapper(client, chunksize)
-        return
-    with LocalCluster(n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
-        with Client(cluster) as client:
-            yield _DaskMapper(client, chunksize)
+            from dask.distributed import Client, LocalCluster
+        except ImportError:
+            raise InputError("the dask backend needs dask[distributed]: pip install 'minsum-verify[distributed]'") from None
+
+        self.jobs = jobs
+        self.chunksize = chunksize
+        self._cluster = None
+        self.client = None
+        if address is None:
+            n_workers = jobs if jobs > 1 else 2
+            self._cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
+                                         dashboard_address=None)
+            self.client = Client(self._cluster)
+        else:
+            try:
+                self.client = Client(address, timeout="10s")
+            except OSError as e:
+                raise InputError(f"cannot reach the Dask scheduler at {address}: {e}") from None
+        self.n_workers = max(1, len(self.client.scheduler_info().get("workers", {})) or jobs)
+        self._tags = itertools.count()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+    def close(self) -> None:
+        if self.client is not None:
+            self.client.close()
+            self.client = None
+        if self._cluster is not None:
+            self._cluster.close()
+            self._cluster = None
+
+    def map(self, fn, iterable):
+        from dask.distributed import as_completed
+
+        items = list(iterable)
+        if not items:
+            return
+        size = _chunk_size(len(items), self.n_workers, self.chunksize)
+        chunks = _chunks(items, size)
+        table_f = tag = None
+        if _is_sweep_task(fn):
+            table: dict = {}
+            for key, ticks, with_traces, starts in _sweep_groups(items).values():
+                wchunks = [(key, ticks, with_traces, ch)
+                           for ch in _chunks(starts, max(1, len(starts) // (8 * self.n_workers) or 1))]
+                for f in as_completed(self.client.map(_class_facts_chunk, wchunks, pure=False)):
+                    table.update(f.result())
+            # a list of one: a scattered dict would become one piece of data per key
+            table_f = self.client.scatter([table], broadcast=True)[0]
+            tag = f"table-{os.getpid()}-{id(self)}-{next(self._tags)}"
+        futures = self.client.map(_run_chunk, [fn] * len(chunks), chunks, table=table_f, tag=tag, pure=False)
+        try:
+            for f in as_completed(futures):
+                yield from f.result()
+        finally:
+            for f in futures:
+                f.cancel()

@@ -83,28 +83,35 @@ def _run_steps(sem, c, tr, steps, states):
 
 
 def lift_cycle(states, walk, canon, sem, oracle, start, index, concrete=None):
-    """Lift a closed walk of reduced states to a concrete cycle; report whether it is fair."""
+    """Lift a closed walk of reduced states to a concrete cycle; report whether it is fair.
+
+    Following the walk from a concrete state ends in another member of the
+    same class, and following it again is a fixed map on that finite class,
+    so the walk boundaries eventually repeat -- but not necessarily at the
+    first state.  The cycle runs from the first repeated boundary state:
+    ``states[loop_at]`` (``loop_at`` > 0 when a prefix leads into it).
+    """
 
     class _E:  # the parts of an Exploration _follow needs
         pass
 
     e = _E()
     e.sem, e.oracle, e.canonicalizer = sem, oracle, canon
-    c0 = states[walk[0]] if concrete is None else concrete
-    c = c0
+    c = states[walk[0]] if concrete is None else concrete
     steps: list[Step] = []
     seq = [c]
-    n = len(c0)
-    for _ in range(2 * sem.ticks * max(1, n) * 24):
+    n = len(c)
+    seen = {c: (0, 0)}  # boundary state -> (index in seq, index in steps)
+    while True:
         for nxt in walk[1:]:
             tr = _follow(e, c, states[nxt])
             c = _run_steps(sem, c, tr, steps, seq)
-        if c == c0:
+        if c in seen:
             break
-    else:
-        return None
-    actors = {st.robot for st in steps}
-    for s in seq:
+        seen[c] = (len(seq) - 1, len(steps))
+    loop_at, first_step = seen[c]
+    actors = {st.robot for st in steps[first_step:]}
+    for s in seq[loop_at:]:
         if all(r[1] >= 0 for r in s):
             continue
         choices = oracle.choices(tuple(sorted(positions_of(s))))
@@ -112,7 +119,8 @@ def lift_cycle(states, walk, canon, sem, oracle, start, index, concrete=None):
         for k, i in enumerate(order):
             if s[i][1] < 0 and None in choices[k]:
                 actors.add(i)
-    return {"steps": steps, "states": seq, "fair": actors == set(range(n))}
+    return {"steps": steps, "states": seq, "loop_at": loop_at, "cycle_steps": len(steps) - first_step,
+            "fair": actors == set(range(n))}
 
 
 def build_trace(expl, v) -> dict:
@@ -157,8 +165,8 @@ def build_trace(expl, v) -> dict:
         if v.prop == "min_sum":
             v.detail = dict(v.detail, robot=tr.steps[-1].robot)
     elif v.cycle is not None:
-        loop_start = len(states) - 1
         lifted = lift_cycle(expl.states, v.cycle, expl.canonicalizer, sem, expl.oracle, expl.start, None, concrete=c)
+        loop_start = len(states) - 1 + lifted["loop_at"]
         steps.extend(lifted["steps"])
         states.extend(lifted["states"][1:])
     alg = expl.settings.algorithm
