@@ -7,7 +7,7 @@ The encoding is ``proofs.encoding`` (see its docstring for the conventions).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from fractions import Fraction
 from itertools import permutations
 from typing import Callable
@@ -33,10 +33,19 @@ class Query:
     extract: Callable[[int, z3.ModelRef], dict]
     recheck: Callable[[int, dict], tuple]
     premise: list | None = None  # the claim's hypothesis alone: unsat means the claim holds vacuously
+    # A weaker negation may be tried first: its unsat proves the claim, but its model may not be a
+    # counterexample; then the exact query ``fallback()`` decides.
+    fallback: Callable[[], "Query"] | None = None
+    params: dict = field(default_factory=dict)  # solver parameters (z3.Solver.set)
+
+
+# Z3's older arithmetic solver decides the configuration claims (views, classes, one move) about a
+# quarter faster than the default one at n = 5, 6; the assignment claims are faster with the default.
+CONFIG_PARAMS = {"arith.solver": 2}
 
 
 def single(assertions, extract, recheck, premise=None) -> "Query":
-    return Query([assertions], lambda case, m: extract(m), recheck, premise)
+    return Query([assertions], lambda case, m: extract(m), recheck, premise, params=dict(CONFIG_PARAMS))
 
 
 @dataclass(frozen=True)
@@ -128,6 +137,31 @@ def r02(n):
 def r02_exists(n):
     cases, meta = _assignment_cases(n, lambda S, cost, fixed, perm: [cost < d for d in S.D])
     return Query(cases, _assignment_values(meta), lambda n_, v: rc.check_cheaper(n_, v, "through"))
+
+
+@dataclass(frozen=True)
+class Joint:
+    """Several claims decided by one query: the disjunction of their negations.
+
+    Unsat proves every member; any other answer says nothing about which
+    member fails, so the members are then run one by one.
+    """
+
+    id: str
+    members: tuple[str, ...]
+    build: Callable[[int], Query]
+
+
+def _r02_and_value(n):
+    """r-02 or r-2:value fails: cost <= every D_i, and no robot fixed or cost < every D_i."""
+    def body(S, cost, fixed, perm):
+        return [cost <= d for d in S.D] + [z3.Or(z3.And([z3.Not(f) for f in fixed]), z3.And([cost < d for d in S.D]))]
+    cases, meta = _assignment_cases(n, body)
+    return Query(cases, _assignment_values(meta), lambda n_, v: (None, "a joint query has no witness", ""))
+
+
+# r-02 and r-2:value share their cases and most of their search: one query costs about as much as either.
+JOINTS: dict[str, Joint] = {"r-02+r-2:value": Joint("r-02+r-2:value", ("r-02", "r-2:value"), _r02_and_value)}
 
 
 @claim("r-2", "Every minimal-cost assignment is one of the n anchored assignments of Result r-2.",
@@ -313,29 +347,33 @@ def _unsolvable(cls):
 
 
 def _solvable(cls):
-    def build(n):
+    def build(n, order_only=True):
         S, cons = start(n)
         if cls in ("I1", "I4"):  # no reflection: instantiate at the n-gons through robots
             cands = [(z3.BoolVal(True), S.p[i], 0, 1) for i in range(n)]
         else:  # the reflection of type k present leaves exactly these two n-gons invariant
             cands = [(S.refl(k), S.p[k] / 2 + Fraction(t, 2 * n), Fraction(t, 2 * n), HALF + Fraction(t, 2 * n))
                      for k in range(n) for t in (0, 1)]
-        none = [z3.Implies(g, z3.Not(z3.And(S.invariant(v, lo, hi), z3.Not(not_optimal(S, v, lo, hi)))))
+        none = [z3.Implies(g, z3.Not(z3.And(S.invariant(v, lo, hi), z3.Not(not_optimal(S, v, lo, hi, order_only)))))
                 for g, v, lo, hi in cands]
 
         def test(ring, c):
             return f"an {cls} start with no optimal polygon invariant under its symmetry group" if (
                 c.cls == cls and not c.invariant_optimal_polygons) else None
 
-        return single(cons + [S.classes[cls]] + none, *_static(S, test), cons + [S.classes[cls]])
+        q = single(cons + [S.classes[cls]] + none, *_static(S, test), cons + [S.classes[cls]])
+        if order_only:
+            q.fallback = lambda: build(n, False)
+        return q
     return build
 
 
 _SOLV_SCOPE = ("The negation 'no n-gon is both invariant and optimal' is instantiated at finitely many n-gons: for "
                "I2/I5, for every reflection type k present, the two n-gons with a vertex at (p_0+p_k)/2 + t/(2n), "
                "t = 0, 1 -- the only ones invariant under it, so this is exact; for I1/I4 (no reflection) the n-gons "
-               "through robots -- a relaxation, sound for PROVED. Not optimal = every one of the n! bijections "
-               "costs > D*.")
+               "through robots -- a relaxation, sound for PROVED. Not optimal = the 2n bijections that keep or reverse "
+               "the cyclic order all cost > D* (weaker than all n! bijections, so sound for PROVED); a model of "
+               "that query is re-checked in model/ and, if it is no counterexample, all n! bijections decide.")
 for _c in ("I3", "I6"):
     claim(f"thm-main:{_c}", f"Every {_c} start has no optimal n-gon invariant under its symmetry group (so Lemma "
           f"lemma-8's argument makes it unsolvable).", "theta free real; optimal = some bijection costs <= D*.")(

@@ -133,8 +133,8 @@ class Config:
     @cached_property
     def D(self) -> list:
         n = self.n
-        return [z3.Sum([A[j][(j - i) % n] for j in range(n) if j != i]) for i in range(n)
-                for A in [self.robot_poly_arcs(i)]]
+        # only the anchored entries of robot_poly_arcs(i): building the whole matrix was most of a build
+        return [z3.Sum([self.robot_poly_arc(i, j, (j - i) % n) for j in range(n) if j != i]) for i in range(n)]
 
     @cached_property
     def Dstar(self):
@@ -234,22 +234,23 @@ class Config:
                      Fraction(vhi) + Fraction(s, n) - self.lo) for s in range(n)] for j in range(n)]
 
     def robot_poly_arcs(self, i) -> list:
-        """A[j][s] = d_arc(p_j, p_i + s/n): the n-gon through robot i.
+        """A[j][s] = d_arc(p_j, p_i + s/n): the n-gon through robot i (``robot_poly_arc``)."""
+        return [[self.robot_poly_arc(i, j, s) for s in range(self.n)] for j in range(self.n)]
+
+    def robot_poly_arc(self, i, j, s):
+        """d_arc(p_j, p_i + s/n).
 
         Robot j = i + k gets the offset ((s - k) mod n)/n + (k/n - cw(i, j)),
         equal to p_i + s/n - p_j mod 1, so that the anchored entry (s = k) is
         literally the term of D_i.
         """
-        n, out = self.n, []
-        for j in range(n):
-            k = (j - i) % n
-            e = Fraction(k, n) - self.cw(i, j)
-            row = []
-            for s in range(n):
-                a = Fraction((s - k) % n + k, n)  # offset lies in (a - 1, a), or is a when j == i
-                row.append(num(Fraction(min(s, n - s), n)) if j == i else arc(Fraction((s - k) % n, n) + e, a - 1, a))
-            out.append(row)
-        return out
+        n = self.n
+        if j % n == i % n:
+            return num(Fraction(min(s, n - s), n))
+        k = (j - i) % n
+        a = Fraction((s - k) % n + k, n)  # the offset lies in (a - 1, a)
+        e = Fraction(k, n) - self.cw(i, j)
+        return arc(Fraction((s - k) % n, n) + e, a - 1, a)
 
     def on_poly(self, j, v, vlo, vhi) -> z3.BoolRef:
         """Robot j sits on a vertex of the n-gon through v."""
@@ -308,9 +309,21 @@ def exists_optimal(c: Config, v, vlo, vhi, bij: Bijection) -> z3.BoolRef:
     return z3.And(bij.constraints() + [bij.cost(c.poly_arcs(v, vlo, vhi)) <= c.Dstar])
 
 
-def not_optimal(c: Config, v, vlo, vhi) -> z3.BoolRef:
-    """Every bijection to the n-gon through v costs more than D*."""
-    return z3.And([k > c.Dstar for k in all_costs(c.poly_arcs(v, vlo, vhi))])
+def dihedral_costs(A) -> list:
+    """Cost of the 2n bijections that keep or reverse the cyclic order (robot j -> vertex c +- j)."""
+    n = len(A)
+    return [z3.Sum([A[j][(c + sg * j) % n] for j in range(n)]) for sg in (1, -1) for c in range(n)]
+
+
+def not_optimal(c: Config, v, vlo, vhi, order_only: bool = False) -> z3.BoolRef:
+    """Every bijection to the n-gon through v costs more than D*.
+
+    ``order_only``: only the 2n order-keeping/reversing bijections are
+    compared -- a weaker statement, so a negation that uses it is weaker too
+    (its unsat still proves the claim; its models need the full re-check).
+    """
+    A = c.poly_arcs(v, vlo, vhi)
+    return z3.And([k > c.Dstar for k in (dihedral_costs(A) if order_only else all_costs(A))])
 
 
 # --- the reference algorithm, one move ----------------------------------------

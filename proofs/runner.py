@@ -115,19 +115,24 @@ def run_claim(claim_id: str, n: int, timeout: float = 60, smt2_dir: str | None =
     t0 = time.perf_counter()
     q = CLAIMS[claim_id].build(n)
     stats: dict = {"cases": len(q.cases), "build_seconds": round(time.perf_counter() - t0, 3)}
+    return _solve(claim_id, n, q, t0, timeout, smt2_dir, stats)
+
+
+def _solve(claim_id: str, n: int, q, t0: float, timeout: float, smt2_dir: str | None, stats: dict) -> ClaimResult:
     solve = 0.0
     for idx, case in enumerate(q.cases):
         left = timeout - (time.perf_counter() - t0)
         if left <= 0:
             return ClaimResult(claim_id, n, Verdict.UNKNOWN, time.perf_counter() - t0, None,
                                f"timeout after {idx} of {len(q.cases)} cases", stats)
-        solver = z3.Solver()
+        solver = _solver(q)
         solver.set("timeout", max(1, int(left * 1000)))
         solver.add(case)
         if smt2_dir:
             os.makedirs(smt2_dir, exist_ok=True)
             with open(os.path.join(smt2_dir, _smt2_name(claim_id, n, idx if len(q.cases) > 1 else None)), "w") as fh:
-                fh.write(solver.to_smt2())
+                # the same solver parameters, so that z3 on the file answers the same way
+                fh.write("".join(f"(set-option :smt.{k} {v})\n" for k, v in q.params.items()) + solver.to_smt2())
         t1 = time.perf_counter()
         res = solver.check()
         solve += time.perf_counter() - t1
@@ -142,13 +147,18 @@ def run_claim(claim_id: str, n: int, timeout: float = 60, smt2_dir: str | None =
         values = q.extract(idx, _nicer_model(solver, solver.model(), n, budget))
         witness, failure, description = q.recheck(n, values)
         secs = time.perf_counter() - t0
+        if failure is not None and q.fallback is not None:
+            # The weaker negation's model is no counterexample: the exact query decides.
+            q = q.fallback()
+            stats = {"cases": len(q.cases), "build_seconds": stats["build_seconds"], "weaker_query_model_rejected": True}
+            return _solve(claim_id, n, q, t0, timeout, smt2_dir, stats)
         if failure is not None:
             return ClaimResult(claim_id, n, Verdict.UNKNOWN, secs, witness,
                                f"witness failed model re-check: {failure}", stats)
         return ClaimResult(claim_id, n, Verdict.REFUTED, secs, witness, description, stats)
     reason = "negation unsat" + (f" in all {len(q.cases)} cases" if len(q.cases) > 1 else "")
     if q.premise is not None:
-        vac = _vacuous(q.premise, min(10.0, max(1.0, timeout - (time.perf_counter() - t0))))
+        vac = _vacuous(q, min(10.0, max(1.0, timeout - (time.perf_counter() - t0))))
         stats["vacuous"] = vac
         if vac:
             reason += "; vacuous: no configuration satisfies the hypothesis"
@@ -157,10 +167,62 @@ def run_claim(claim_id: str, n: int, timeout: float = 60, smt2_dir: str | None =
     return ClaimResult(claim_id, n, Verdict.PROVED, time.perf_counter() - t0, None, reason, stats)
 
 
-def _vacuous(premise, seconds) -> bool | None:
+def run_joint(joint_id: str, n: int, timeout: float = 60, smt2_dir: str | None = None) -> list[ClaimResult]:
+    """The members of a joint query (``claims.JOINTS``), in member order.
+
+    Unsat proves them all.  A model is a counterexample to the members whose
+    own case (same index) it satisfies -- each re-checked as ``run_claim``
+    would -- and the other members are run alone.
+    """
+    from proofs.claims import CLAIMS, JOINTS
+
+    if joint_id not in JOINTS:
+        raise InputError(f"unknown joint query '{joint_id}' (known: {', '.join(JOINTS)})")
+    joint = JOINTS[joint_id]
+    t0 = time.perf_counter()
+    q = joint.build(n)
+    stats: dict = {"cases": len(q.cases), "build_seconds": round(time.perf_counter() - t0, 3), "joint": joint_id}
+    for idx, case in enumerate(q.cases):
+        left = timeout - (time.perf_counter() - t0)
+        solver = _solver(q)
+        solver.set("timeout", max(1, int(left * 1000)))
+        solver.add(case)
+        res = solver.check() if left > 0 else z3.unknown
+        _add_stats(stats, solver)
+        if res == z3.unsat:
+            continue
+        model = solver.model() if res == z3.sat else None
+        return [_member(cid, CLAIMS[cid].build(n), idx, model, n, timeout, smt2_dir) for cid in joint.members]
+    secs = time.perf_counter() - t0
+    reason = (f"negation unsat in all {len(q.cases)} cases, decided jointly: the disjunction of the negations of "
+              + " and ".join(joint.members))
+    return [ClaimResult(cid, n, Verdict.PROVED, secs, None, reason, stats) for cid in joint.members]
+
+
+def _member(cid: str, q, idx: int, model, n: int, timeout: float, smt2_dir) -> ClaimResult:
+    if model is not None and z3.is_true(model.eval(z3.And(q.cases[idx]), model_completion=True)):
+        t0 = time.perf_counter()
+        solver = _solver(q)
+        solver.add(q.cases[idx])
+        values = q.extract(idx, _nicer_model(solver, model, n, min(30.0, max(0.0, timeout - 5))))
+        witness, failure, description = q.recheck(n, values)
+        if failure is None:
+            return ClaimResult(cid, n, Verdict.REFUTED, time.perf_counter() - t0, witness, description,
+                               {"cases": len(q.cases), "from_joint_query": True})
+    return run_claim(cid, n, timeout, smt2_dir)
+
+
+def _solver(q) -> z3.Solver:
     s = z3.Solver()
+    for k, v in q.params.items():
+        s.set(k, v)
+    return s
+
+
+def _vacuous(q, seconds) -> bool | None:
+    s = _solver(q)
     s.set("timeout", int(seconds * 1000))
-    s.add(premise)
+    s.add(q.premise)
     r = s.check()
     return None if r == z3.unknown else r == z3.unsat
 

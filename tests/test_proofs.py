@@ -243,3 +243,82 @@ def test_one_move_claims_agree_with_enumeration(n):
     found = _one_move_violations(n, {3: 24, 4: 24, 5: 20}[n])
     for cid in ("l-3", "l-8", "lem:n-robots", "lem:n-robots:pending", "lem:rot-invariance"):
         assert (cid in found) == (EXPECTED[n][cid] == R), cid
+
+
+# --- joint queries, weaker queries with a fallback, solver parameters ----------------
+
+
+@pytest.mark.parametrize("n", [3, 4])
+def test_joint_query_gives_the_members_verdicts(n):
+    from proofs.claims import JOINTS
+    from proofs.runner import run_joint
+
+    joint = JOINTS["r-02+r-2:value"]
+    got = run_joint(joint.id, n, timeout=60)
+    assert [r.id for r in got] == list(joint.members)
+    assert {r.id: r.verdict.value for r in got} == {cid: EXPECTED[n][cid] for cid in joint.members}
+    for r in got:
+        if r.verdict is Verdict.REFUTED:
+            # the joint model is a counterexample to r-02 itself, re-checked like any witness
+            ring = Ring(r.witness["ticks"], tuple(r.witness["positions"]))
+            assert not rc_fixes_a_robot(ring, r.witness)
+        else:
+            assert ("jointly" in r.reason) == (n == 3)
+
+
+def rc_fixes_a_robot(ring, witness):
+    poly = witness["detail"]["polygon"]
+    return any(x in poly for x in ring.positions)
+
+
+def test_a_rejected_model_of_a_weaker_query_falls_back_to_the_exact_one(monkeypatch):
+    import z3
+
+    from proofs import claims as cl
+    from proofs.runner import run_claim
+
+    x = z3.Real("x")
+    exact = cl.Query([[x > 0, x < 0]], lambda case, m: {}, lambda n, v: (None, None, ""))
+    weaker = cl.Query([[x > 0]], lambda case, m: {}, lambda n, v: (None, "not a counterexample", ""),
+                      fallback=lambda: exact)
+    monkeypatch.setitem(cl.CLAIMS, "fake", cl.Claim("fake", "x", "x", lambda n: weaker))
+    r = run_claim("fake", 3)
+    assert r.verdict is Verdict.PROVED and r.statistics["weaker_query_model_rejected"]
+    # without a fallback the same model is reported as UNKNOWN, never as REFUTED
+    monkeypatch.setitem(cl.CLAIMS, "fake", cl.Claim("fake", "x", "x", lambda n: cl.Query(weaker.cases, weaker.extract,
+                                                                                       weaker.recheck)))
+    r = run_claim("fake", 3)
+    assert r.verdict is Verdict.UNKNOWN and "not a counterexample" in r.reason
+
+
+@pytest.mark.parametrize("cls", ["I1", "I2", "I4", "I5"])
+def test_order_keeping_bijections_decide_thm_main_as_all_bijections_do(cls):
+    import z3
+
+    from proofs.claims import CLAIMS
+
+    for n in (3, 4):
+        answers = []
+        for order_only in (True, False):
+            q = CLAIMS[f"thm-main:{cls}"].build(n, order_only)
+            s = z3.Solver()
+            s.add(q.cases[0])
+            answers.append(s.check())
+        assert answers == [z3.unsat, z3.unsat], (cls, n)
+
+
+def test_smt2_files_carry_the_solver_parameters(tmp_path):
+    from proofs.runner import run_claim
+
+    run_claim("l-5", 3, smt2_dir=str(tmp_path))
+    (f,) = tmp_path.iterdir()
+    assert f.read_text().startswith("(set-option :smt.arith.solver 2)\n")
+
+
+def test_check_sends_joint_queries_instead_of_their_members():
+    from verify.check import _z3_tasks
+
+    tasks = _z3_tasks()
+    assert tasks[0] == "r-02+r-2:value"
+    assert "r-02" not in tasks and "r-2:value" not in tasks and "r-2" in tasks
+    assert len(tasks) == len(set(tasks))

@@ -67,7 +67,7 @@ class CheckResult:
 # == min_i D_r_i), so the check runs it once and reports it under both ids.
 Z3_ALIASES = {"r-02:exists": "r-2:value"}
 # Slowest first, so two workers finish together (times at n = 5, 6).
-Z3_ORDER = ("r-2:value", "r-02", "thm-main:I3", "l-8", "thm-main:I2", "lemma-8", "thm-main:I5", "thm-main:I1",
+Z3_ORDER = ("r-02+r-2:value", "r-2:value", "r-02", "thm-main:I3", "l-8", "thm-main:I2", "lemma-8", "thm-main:I5", "thm-main:I1",
             "r-2", "l-3", "thm-main:I4", "lem:n-robots", "l-4", "thm-main:I6", "r-1")
 
 
@@ -77,16 +77,22 @@ def _ignore_sigint():
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def _z3_claim(cid, n, timeout):
-    from proofs import run_claims
+def _z3_task(task, n, timeout) -> list:
+    from proofs.claims import JOINTS
+    from proofs.runner import run_claim, run_joint
 
-    return run_claims(n, [cid], timeout=timeout)[0]
+    return run_joint(task, n, timeout) if task in JOINTS else [run_claim(task, n, timeout)]
 
 
-def _z3_ids() -> list[str]:
+def _z3_tasks() -> list[str]:
+    """Claim ids and joint queries (``proofs.claims.JOINTS``) for the solver workers, slowest first."""
+    from proofs.claims import JOINTS
+
     ids = [c.id for c in CLAIMS if c.z3 and c.id not in Z3_ALIASES]
+    joined = {cid for j in JOINTS.values() for cid in j.members}
+    tasks = [j.id for j in JOINTS.values() if set(j.members) <= set(ids)] + [cid for cid in ids if cid not in joined]
     rank = {cid: k for k, cid in enumerate(Z3_ORDER)}
-    return sorted(ids, key=lambda cid: rank.get(cid, len(rank)))
+    return sorted(tasks, key=lambda t: rank.get(t, len(rank)))
 
 
 def run_check(n: int, ticks: int, segment_length: int, settings: ExploreSettings, *, jobs: int = 1,
@@ -96,7 +102,7 @@ def run_check(n: int, ticks: int, segment_length: int, settings: ExploreSettings
     # The solver runs in worker processes while this one explores: two by
     # default, since the exploration itself is mostly the faster part.
     pool = ProcessPoolExecutor(max_workers=max(2, jobs), initializer=_ignore_sigint) if proofs else None
-    z3_futures = [pool.submit(_z3_claim, cid, n, timeout) for cid in _z3_ids()] if pool else []
+    z3_futures = [pool.submit(_z3_task, task, n, timeout) for task in _z3_tasks()] if pool else []
     try:
         for ring in all_rings(n, ticks):
             res.classifications[ring.positions] = classify(ring)
@@ -124,7 +130,7 @@ def run_check(n: int, ticks: int, segment_length: int, settings: ExploreSettings
         if z3_futures and not res.interrupted:
             t1 = time.perf_counter()
             try:
-                res.z3 = [f.result() for f in z3_futures]
+                res.z3 = [r for f in z3_futures for r in f.result()]
             except Exception as e:  # a crashed solver process must not hide the other results
                 res.z3_error = f"{type(e).__name__}: {e}"
             res.seconds["z3_wait"] = time.perf_counter() - t1
