@@ -1,19 +1,30 @@
 """Benchmark of the exhaustive sweeps (a script, not a test).
 
-    python bench/bench.py                 # every sweep below, fast mode with --jobs 1 and 2, plus naive mode
-    python bench/bench.py --only 5:30 --jobs 2
+    python bench/bench.py                 # every sweep below: fast mode --jobs 1 and 2, naive mode, SPIN
+    python bench/bench.py --only 5:30 --jobs 2 --spin 0
 
 For each sweep it prints starts, reduced states, transitions, wall time,
-states per second and peak memory (max resident set size of the process
-tree, from getrusage), and the speed-up of fast mode over the deliberately
-naive mode (no decision cache, canonical form by all 2m isometries, one
-process) measured in the same invocation.  On the big sweeps naive mode runs
-on a fixed sample of starts (every k-th) and its rate is compared per state.
+states per second and peak memory, and the speed-up of fast mode over the
+deliberately naive mode (no decision cache, canonical form by all 2m
+isometries, one process) measured in the same invocation.  On the big
+sweeps naive mode runs on a fixed sample of starts (every k-th) and its rate
+is compared per state.
+
+Every run is a fresh child process, so "peak MiB" is that run's own: the
+largest resident set of the run's process or of any of its worker processes
+(getrusage maxrss), decision caches and numba's compiled code included.
+
+The SPIN row (``--spin K``, default 12; 0 leaves it out, and it is left out
+when spin or a C compiler is missing) runs SPIN on the exported Promela
+model of K sampled starts, without symmetry reduction (SPIN has none here),
+and reports pan's stored states per second of search time -- compiling pan
+is not counted -- with how many of the K starts agree with the explorer.
 """
 
 from __future__ import annotations
 
 import argparse
+import multiprocessing
 import resource
 import sys
 import time
@@ -22,6 +33,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from model.algorithms.registry import get_algorithm  # noqa: E402
+from model.errors import InputError  # noqa: E402
 from scheduler_explorer.explorer import ExploreSettings  # noqa: E402
 from scheduler_explorer.parallel import make_mapper  # noqa: E402
 from scheduler_explorer.sweep import run_sweep, starts_for  # noqa: E402
@@ -30,17 +42,52 @@ SWEEPS = ((5, 20), (5, 30), (6, 24), (6, 36), (7, 28))
 NAIVE_SAMPLE_STATES = 10_000  # naive mode stops sampling once it has seen about this many states
 
 
-def peak_mib() -> float:
+def _peak_mib() -> float:
     own = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     kids = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
     return max(own, kids) / 1024.0
 
 
-def timed(n, m, settings, jobs, starts=None):
+def _child(conn, n, m, settings, jobs, starts):
     t = time.perf_counter()
     with make_mapper(jobs) as mp:
         r = run_sweep(n, m, settings, mapper=mp.map, with_traces=False, starts=starts)
-    return r, time.perf_counter() - t
+    secs = time.perf_counter() - t
+    conn.send((len(r.starts), r.total_states, r.total_transitions, secs, _peak_mib()))
+    conn.close()
+
+
+def timed(n, m, settings, jobs, starts=None):
+    """(starts, states, transitions, wall seconds, peak MiB) of one sweep, run in a fresh process."""
+    ctx = multiprocessing.get_context("fork")
+    here, there = ctx.Pipe(duplex=False)
+    proc = ctx.Process(target=_child, args=(there, n, m, settings, jobs, starts))
+    proc.start()
+    there.close()
+    try:
+        out = here.recv()
+    except EOFError:
+        raise SystemExit(f"the {n} @ {m} run died (exit code {proc.join() or proc.exitcode})") from None
+    proc.join()
+    return out
+
+
+def spin_row(n, m, alg, k) -> str | None:
+    """The SPIN row for K sampled starts, or None when SPIN cannot run here."""
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import spin_bench
+
+    try:
+        settings = ExploreSettings(alg, "circle", "async", False, 1, "none")
+        results, _ = spin_bench.run(n, m, settings, sample=k, seed=0, jobs=1, trails=False)
+    except InputError:
+        return None
+    states = sum(c.spin.states for _, c, _ in results)
+    trans = sum(c.spin.transitions for _, c, _ in results)
+    search = sum(c.spin.search_seconds for _, c, _ in results)
+    agree = sum(1 for _, c, _ in results if c.agree)
+    return (f"| {n} @ {m} | {len(results)} | {states} (no reduction) | {trans} | SPIN pan search, sampled starts "
+            f"({agree}/{len(results)} agree with the explorer) | {search:.1f} | {states / max(search, 1e-9):,.0f} | - | - |")
 
 
 def main(argv=None) -> int:
@@ -48,36 +95,40 @@ def main(argv=None) -> int:
     p.add_argument("--only", action="append", default=[], help="N:M sweep to run (repeatable); default all")
     p.add_argument("--jobs", type=int, action="append", help="job counts for fast mode (default 1 and 2)")
     p.add_argument("--no-naive", action="store_true")
+    p.add_argument("--spin", type=int, default=12, metavar="K", help="SPIN on K sampled starts per sweep (0: none)")
     args = p.parse_args(argv)
-    sweeps = [tuple(map(int, s.split(":"))) for s in args.only] or list(SWEEPS)
+    try:
+        sweeps = [tuple(map(int, s.split(":"))) for s in args.only] or list(SWEEPS)
+    except ValueError:
+        p.error("--only takes N:M, e.g. 5:30")
     jobs = args.jobs or [1, 2]
     alg = get_algorithm("paper")
     fast = ExploreSettings(alg)
     naive = ExploreSettings(alg, reduction="naive", cache=False)
     print("| sweep | starts | reduced states | transitions | mode | wall s | states/s | peak MiB | speed-up vs naive |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|", flush=True)
     for n, m in sweeps:
         all_starts = starts_for("circle", n, m)
-        rows = []
-        for j in jobs:
-            r, secs = timed(n, m, fast, j)
-            rows.append((f"fast, --jobs {j}", r, secs))
+        rows = [(f"fast, --jobs {j}", timed(n, m, fast, j)) for j in jobs]
         naive_rate = None
         if not args.no_naive:
             # Naive mode on every k-th start, k chosen from the fast run's states per start.
-            per_start = max(1.0, rows[0][1].total_states / len(all_starts))
+            per_start = max(1.0, rows[0][1][1] / len(all_starts))
             k = max(1, int(len(all_starts) * per_start / NAIVE_SAMPLE_STATES))
             sample = all_starts[::k]
-            r, secs = timed(n, m, naive, 1, sample)
-            naive_rate = r.total_states / secs
+            ns, states, trans, secs, peak = timed(n, m, naive, 1, sample)
+            naive_rate = states / secs
             label = "naive" + ("" if k == 1 else f" (every {k}th start: {len(sample)} starts)")
-            print(f"| {n} @ {m} | {len(sample)} | {r.total_states} | {r.total_transitions} | {label} | {secs:.1f} | "
-                  f"{naive_rate:,.0f} | {peak_mib():.0f} | 1.0 |")
-        for label, r, secs in rows:
-            rate = r.total_states / secs
+            print(f"| {n} @ {m} | {ns} | {states} | {trans} | {label} | {secs:.1f} | {naive_rate:,.0f} | {peak:.0f} | 1.0 |")
+        for label, (ns, states, trans, secs, peak) in rows:
+            rate = states / secs
             ratio = f"{rate / naive_rate:.1f}" if naive_rate else "-"
-            print(f"| {n} @ {m} | {len(r.starts)} | {r.total_states} | {r.total_transitions} | {label} | {secs:.1f} | "
-                  f"{rate:,.0f} | {peak_mib():.0f} | {ratio} |", flush=True)
+            print(f"| {n} @ {m} | {ns} | {states} | {trans} | {label} | {secs:.1f} | {rate:,.0f} | {peak:.0f} | {ratio} |",
+                  flush=True)
+        if args.spin > 0:
+            row = spin_row(n, m, alg, args.spin)
+            if row:
+                print(row, flush=True)
     return 0
 
 

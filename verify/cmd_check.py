@@ -78,14 +78,17 @@ class Progress:
         self.last = 0.0
         self.states = 0
         self.label = None
+        self.t_next = self.t0  # a sweep starts when the previous one ended, not at its first result
 
     def __call__(self, label, done, total, r):
         if not self.enabled:
             return
         if label != self.label:
-            self.label, self.t_label, self.states = label, time.perf_counter(), 0
+            self.label, self.t_label, self.states = label, self.t_next, 0
         self.states += r.states
         now = time.perf_counter()
+        if done == total:
+            self.t_next = now
         if done != total and now - self.last < (0.2 if self.tty else 5.0):
             return
         self.last = now

@@ -1,0 +1,101 @@
+"""``verify check``: the ledger against the pinned expectations, a golden ledger, exit codes, bad input, progress.
+
+Set MINSUM_UPDATE_GOLDEN=1 to rewrite tests/golden/check_n3.txt instead of comparing with it.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+from pathlib import Path
+
+import pytest
+
+from verify import cmd_check
+from verify.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+GOLDEN = Path(__file__).parent / "golden" / "check_n3.txt"
+
+
+def run(*argv):
+    out, err = io.StringIO(), io.StringIO()
+    rc = main(list(argv), out, err)
+    return rc, out.getvalue(), err.getvalue()
+
+
+def expected(n):
+    return json.loads((ROOT / "verify" / "expectations" / f"n{n}.json").read_text())["claims"]
+
+
+@pytest.fixture(scope="module")
+def n3(tmp_path_factory):
+    d = tmp_path_factory.mktemp("n3")
+    return (d, *run("check", "--n", "3", "--out", str(d), "--quiet"))
+
+
+def test_n3_every_claim_holds_as_pinned(n3):
+    d, rc, out, err = n3
+    assert rc == 0 and err == ""
+    report = json.loads((d / "report.json").read_text())
+    assert {c["id"]: c["verdict"] for c in report["claims"]} == expected(3)
+    assert (d / "report.md").exists() and (d / "run.txt").exists()
+
+
+def test_n3_ledger_is_the_golden_one(n3):
+    _, _, out, _ = n3
+    text = "\n".join(line for line in out.splitlines() if not line.startswith("report: ")) + "\n"
+    if os.environ.get("MINSUM_UPDATE_GOLDEN") == "1":
+        GOLDEN.write_text(text)
+    assert GOLDEN.exists(), f"{GOLDEN} is missing: run with MINSUM_UPDATE_GOLDEN=1 to create it"
+    assert text == GOLDEN.read_text(), "the ledger changed; if that is intended, rerun with MINSUM_UPDATE_GOLDEN=1"
+
+
+def test_n4_matches_its_expectations_and_every_counterexample_replays(tmp_path):
+    exp = ROOT / "verify" / "expectations" / "n4.json"
+    rc, out, err = run("check", "--n", "4", "--out", str(tmp_path), "--quiet", "--expect", str(exp))
+    assert rc == 0, err
+    traces = sorted((tmp_path / "counterexamples").glob("*.json"))
+    assert len(traces) == 14
+    for t in traces:
+        rc, rout, rerr = run("replay", str(t))
+        assert rc == 0, (t.name, rerr)
+        assert "reproduces:" in rout
+
+
+def test_a_differing_expectation_exits_1_and_names_the_claim(tmp_path):
+    want = dict(expected(3), **{"r-2": "REFUTED"})
+    f = tmp_path / "want.json"
+    f.write_text(json.dumps({"claims": want}))
+    rc, _, err = run("check", "--n", "3", "--no-proofs", "--out", str(tmp_path / "r"), "--quiet", "--expect", str(f))
+    assert rc == 1
+    assert err.strip() == "expectation differs: r-2: expected REFUTED, got HOLDS"
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--n", "1"], "--n must be at least 2"),
+    (["--n", "3", "--ticks", "13"], "n = 3 does not divide the tick count 13"),
+    (["--n", "3", "--segment-length", "7"], "the segment length 7 is not a multiple of 2n = 6"),
+    (["--n", "3", "--jobs", "0"], "--jobs"),
+])
+def test_bad_input_exits_2_with_one_line(argv, message, tmp_path):
+    rc, out, err = run("check", *argv, "--out", str(tmp_path), "--quiet")
+    assert rc == 2 and out == ""
+    assert len(err.strip().splitlines()) == 1 and message in err and "Traceback" not in err
+
+
+def test_progress_rates_count_from_the_start_of_each_sweep(monkeypatch):
+    clock = iter([100.0, 102.0, 104.0])
+    monkeypatch.setattr(cmd_check.time, "perf_counter", lambda: next(clock))
+
+    class R:
+        def __init__(self, states):
+            self.states = states
+
+    err = io.StringIO()
+    p = cmd_check.Progress(err, True)  # t0 = 100
+    p("circle", 1, 1, R(20))  # 2 s after the start: 10 states/s
+    p("segment", 1, 1, R(6))  # 2 s after the circle ended: 3 states/s
+    lines = err.getvalue().splitlines()
+    assert "20 states, 10 states/s" in lines[0] and "6 states, 3 states/s" in lines[1]
