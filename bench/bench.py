@@ -14,11 +14,13 @@ Every run is a fresh child process, so "peak MiB" is that run's own: the
 largest resident set of the run's process or of any of its worker processes
 (getrusage maxrss), decision caches and numba's compiled code included.
 
-The SPIN row (``--spin K``, default 12; 0 leaves it out, and it is left out
+The SPIN row (``--spin K``, default 4; 0 leaves it out, and it is left out
 when spin or a C compiler is missing) runs SPIN on the exported Promela
-model of K sampled starts, without symmetry reduction (SPIN has none here),
-and reports pan's stored states per second of search time -- compiling pan
-is not counted -- with how many of the K starts agree with the explorer.
+models of the K starts with the most states (of those with at most
+SPIN_MAX_STATES reduced states, so that exporting stays quick), without
+symmetry reduction (SPIN has none here), and reports pan's stored states per
+second of search time -- compiling pan is not counted -- and how many of
+the K starts agree with the explorer state for state.
 """
 
 from __future__ import annotations
@@ -40,6 +42,7 @@ from scheduler_explorer.sweep import run_sweep, starts_for  # noqa: E402
 
 SWEEPS = ((5, 20), (5, 30), (6, 24), (6, 36), (7, 28))
 NAIVE_SAMPLE_STATES = 10_000  # naive mode stops sampling once it has seen about this many states
+SPIN_MAX_STATES = 100_000
 
 
 def _peak_mib() -> float:
@@ -53,12 +56,14 @@ def _child(conn, n, m, settings, jobs, starts):
     with make_mapper(jobs) as mp:
         r = run_sweep(n, m, settings, mapper=mp.map, with_traces=False, starts=starts)
     secs = time.perf_counter() - t
-    conn.send((len(r.starts), r.total_states, r.total_transitions, secs, _peak_mib()))
+    small = [s for s in r.starts if s.states <= SPIN_MAX_STATES]
+    largest = [s.positions for s in sorted(small, key=lambda s: (-s.states, s.positions))[:64]]
+    conn.send((len(r.starts), r.total_states, r.total_transitions, secs, _peak_mib(), largest))
     conn.close()
 
 
 def timed(n, m, settings, jobs, starts=None):
-    """(starts, states, transitions, wall seconds, peak MiB) of one sweep, run in a fresh process."""
+    """(starts, states, transitions, wall seconds, peak MiB, largest starts) of one sweep, in a fresh process."""
     ctx = multiprocessing.get_context("fork")
     here, there = ctx.Pipe(duplex=False)
     proc = ctx.Process(target=_child, args=(there, n, m, settings, jobs, starts))
@@ -72,22 +77,26 @@ def timed(n, m, settings, jobs, starts=None):
     return out
 
 
-def spin_row(n, m, alg, k) -> str | None:
-    """The SPIN row for K sampled starts, or None when SPIN cannot run here."""
+def spin_row(n, m, alg, starts) -> str | None:
+    """The SPIN row for these starts, or None when SPIN cannot run here."""
     sys.path.insert(0, str(Path(__file__).resolve().parent))
     import spin_bench
 
     try:
         settings = ExploreSettings(alg, "circle", "async", False, 1, "none")
-        results, _ = spin_bench.run(n, m, settings, sample=k, seed=0, jobs=1, trails=False)
+        results, _ = spin_bench.run(n, m, settings, jobs=1, trails=False, starts=starts)
     except InputError:
         return None
     states = sum(c.spin.states for _, c, _ in results)
     trans = sum(c.spin.transitions for _, c, _ in results)
     search = sum(c.spin.search_seconds for _, c, _ in results)
     agree = sum(1 for _, c, _ in results if c.agree)
-    return (f"| {n} @ {m} | {len(results)} | {states} (no reduction) | {trans} | SPIN pan search, sampled starts "
+    return (f"| {n} @ {m} | {len(results)} | {states} (no reduction) | {trans} | SPIN pan search, the largest starts "
             f"({agree}/{len(results)} agree with the explorer) | {search:.1f} | {states / max(search, 1e-9):,.0f} | - | - |")
+
+
+def _ordinal(k: int) -> str:
+    return f"{k}{'th' if 10 <= k % 100 <= 20 else {1: 'st', 2: 'nd', 3: 'rd'}.get(k % 10, 'th')}"
 
 
 def main(argv=None) -> int:
@@ -95,7 +104,7 @@ def main(argv=None) -> int:
     p.add_argument("--only", action="append", default=[], help="N:M sweep to run (repeatable); default all")
     p.add_argument("--jobs", type=int, action="append", help="job counts for fast mode (default 1 and 2)")
     p.add_argument("--no-naive", action="store_true")
-    p.add_argument("--spin", type=int, default=12, metavar="K", help="SPIN on K sampled starts per sweep (0: none)")
+    p.add_argument("--spin", type=int, default=4, metavar="K", help="SPIN on the K largest starts per sweep (0: none)")
     args = p.parse_args(argv)
     try:
         sweeps = [tuple(map(int, s.split(":"))) for s in args.only] or list(SWEEPS)
@@ -116,17 +125,17 @@ def main(argv=None) -> int:
             per_start = max(1.0, rows[0][1][1] / len(all_starts))
             k = max(1, int(len(all_starts) * per_start / NAIVE_SAMPLE_STATES))
             sample = all_starts[::k]
-            ns, states, trans, secs, peak = timed(n, m, naive, 1, sample)
+            ns, states, trans, secs, peak, _ = timed(n, m, naive, 1, sample)
             naive_rate = states / secs
-            label = "naive" + ("" if k == 1 else f" (every {k}th start: {len(sample)} starts)")
+            label = "naive" + ("" if k == 1 else f" (every {_ordinal(k)} start: {len(sample)} starts)")
             print(f"| {n} @ {m} | {ns} | {states} | {trans} | {label} | {secs:.1f} | {naive_rate:,.0f} | {peak:.0f} | 1.0 |")
-        for label, (ns, states, trans, secs, peak) in rows:
+        for label, (ns, states, trans, secs, peak, _) in rows:
             rate = states / secs
             ratio = f"{rate / naive_rate:.1f}" if naive_rate else "-"
             print(f"| {n} @ {m} | {ns} | {states} | {trans} | {label} | {secs:.1f} | {rate:,.0f} | {peak:.0f} | {ratio} |",
                   flush=True)
         if args.spin > 0:
-            row = spin_row(n, m, alg, args.spin)
+            row = spin_row(n, m, alg, rows[0][1][5][:args.spin])
             if row:
                 print(row, flush=True)
     return 0

@@ -49,10 +49,10 @@ def check_start(ticks, pos, settings, oracle, trails):
     return pos, c, wall
 
 
-def run(n, ticks, settings, sample=None, seed=0, jobs=1, trails=True, domain="circle", progress=None):
-    """Check the starts; returns (results, wall seconds) with results [(positions, CrossCheck, seconds)]."""
+def run(n, ticks, settings, sample=None, seed=0, jobs=1, trails=True, domain="circle", progress=None, starts=None):
+    """Check the starts (``starts``, or a sample of all); returns (results, wall seconds), results [(positions, CrossCheck, seconds)]."""
     require_tools()
-    starts = sample_starts(starts_for(domain, n, ticks), sample, seed)
+    starts = sample_starts(starts_for(domain, n, ticks), sample, seed) if starts is None else list(starts)
     oracle = CachedOracle(settings.algorithm, DomainSpec(domain, ticks))  # shared: decisions per configuration
     t0 = time.perf_counter()
     results = []
