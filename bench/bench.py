@@ -40,7 +40,8 @@ from scheduler_explorer.explorer import ExploreSettings  # noqa: E402
 from scheduler_explorer.parallel import make_mapper  # noqa: E402
 from scheduler_explorer.sweep import run_sweep, starts_for  # noqa: E402
 
-SWEEPS = ((5, 20), (5, 30), (6, 24), (6, 36), (7, 28))
+# 6 @ 36 last: it takes longest
+SWEEPS = ((5, 20), (5, 30), (6, 24), (7, 28), (6, 36))
 NAIVE_SAMPLE_STATES = 10_000  # naive mode stops sampling once it has seen about this many states
 SPIN_MAX_STATES = 100_000
 
