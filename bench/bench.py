@@ -43,7 +43,7 @@ from scheduler_explorer.sweep import run_sweep, starts_for  # noqa: E402
 # 6 @ 36 last: it takes longest
 SWEEPS = ((5, 20), (5, 30), (6, 24), (7, 28), (6, 36))
 NAIVE_SAMPLE_STATES = 10_000  # naive mode stops sampling once it has seen about this many states
-SPIN_MAX_STATES = 100_000
+SPIN_MAX_STATES = 5_000  # larger exported tables exhaust the memory of spin's parser
 
 
 def _peak_mib() -> float:
@@ -83,17 +83,26 @@ def spin_row(n, m, alg, starts) -> str | None:
     sys.path.insert(0, str(Path(__file__).resolve().parent))
     import spin_bench
 
-    try:
-        settings = ExploreSettings(alg, "circle", "async", False, 1, "none")
-        results, _ = spin_bench.run(n, m, settings, jobs=1, trails=False, starts=starts)
-    except InputError:
-        return None
+    from scheduler_explorer.spin import SpinError
+
+    settings = ExploreSettings(alg, "circle", "async", False, 1, "none")
+    results, failed = [], []
+    for p in starts:
+        try:
+            results += spin_bench.run(n, m, settings, jobs=1, trails=False, starts=[p])[0]
+        except InputError:
+            return None  # no spin or gcc here
+        except SpinError as e:  # e.g. spin's parser runs out of memory on a big table
+            lines = [x for x in str(e).splitlines() if "Error" in x] or str(e).splitlines()
+            failed.append(f"{list(p)}: {lines[0]}")
     states = sum(c.spin.states for _, c, _ in results)
     trans = sum(c.spin.transitions for _, c, _ in results)
     search = sum(c.spin.search_seconds for _, c, _ in results)
     agree = sum(1 for _, c, _ in results if c.agree)
+    note = f"; SPIN failed on {'; '.join(failed)}" if failed else ""
     return (f"| {n} @ {m} | {len(results)} | {states} (no reduction) | {trans} | SPIN pan search, the largest starts "
-            f"({agree}/{len(results)} agree with the explorer) | {search:.1f} | {states / max(search, 1e-9):,.0f} | - | - |")
+            f"({agree}/{len(results)} agree with the explorer{note}) | {search:.1f} | "
+            f"{states / max(search, 1e-9):,.0f} | - | - |")
 
 
 def _ordinal(k: int) -> str:
