@@ -57,14 +57,13 @@ def _child(conn, n, m, settings, jobs, starts):
     with make_mapper(jobs) as mp:
         r = run_sweep(n, m, settings, mapper=mp.map, with_traces=False, starts=starts)
     secs = time.perf_counter() - t
-    small = [s for s in r.starts if s.states <= SPIN_MAX_STATES]
-    largest = [s.positions for s in sorted(small, key=lambda s: (-s.states, s.positions))[:64]]
-    conn.send((len(r.starts), r.total_states, r.total_transitions, secs, _peak_mib(), largest))
+    sizes = {s.positions: s.states for s in r.starts}
+    conn.send((len(r.starts), r.total_states, r.total_transitions, secs, _peak_mib(), sizes))
     conn.close()
 
 
 def timed(n, m, settings, jobs, starts=None):
-    """(starts, states, transitions, wall seconds, peak MiB, largest starts) of one sweep, in a fresh process."""
+    """(starts, states, transitions, wall seconds, peak MiB, {start: states}) of one sweep, in a fresh process."""
     ctx = multiprocessing.get_context("fork")
     here, there = ctx.Pipe(duplex=False)
     proc = ctx.Process(target=_child, args=(there, n, m, settings, jobs, starts))
@@ -131,9 +130,11 @@ def main(argv=None) -> int:
         rows = [(f"fast, --jobs {j}", timed(n, m, fast, j)) for j in jobs]
         naive_rate = None
         if not args.no_naive:
-            # Naive mode on every k-th start, k chosen from the fast run's states per start.
-            per_start = max(1.0, rows[0][1][1] / len(all_starts))
-            k = max(1, int(len(all_starts) * per_start / NAIVE_SAMPLE_STATES))
+            # Naive mode on every k-th start: the largest k whose sample has NAIVE_SAMPLE_STATES
+            # states by the fast run's counts (the same as naive mode's).
+            sizes = rows[0][1][5]
+            k = next(k for k in range(len(all_starts), 0, -1)
+                     if k == 1 or sum(sizes[p] for p in all_starts[::k]) >= NAIVE_SAMPLE_STATES)
             sample = all_starts[::k]
             ns, states, trans, secs, peak, _ = timed(n, m, naive, 1, sample)
             naive_rate = states / secs
@@ -145,7 +146,9 @@ def main(argv=None) -> int:
             print(f"| {n} @ {m} | {ns} | {states} | {trans} | {label} | {secs:.1f} | {rate:,.0f} | {peak:.0f} | {ratio} |",
                   flush=True)
         if args.spin > 0:
-            row = spin_row(n, m, alg, rows[0][1][5][:args.spin])
+            sizes = rows[0][1][5]
+            largest = sorted((p for p in sizes if sizes[p] <= SPIN_MAX_STATES), key=lambda p: (-sizes[p], p))
+            row = spin_row(n, m, alg, largest[:args.spin])
             if row:
                 print(row, flush=True)
     return 0
