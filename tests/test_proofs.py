@@ -259,16 +259,18 @@ def test_joint_query_gives_the_members_verdicts(n):
     assert {r.id: r.verdict.value for r in got} == {cid: EXPECTED[n][cid] for cid in joint.members}
     for r in got:
         if r.verdict is Verdict.REFUTED:
-            # the joint model is a counterexample to r-02 itself, re-checked like any witness
+            # the joint model is a counterexample to r-02 itself: an assignment of cost D* onto an
+            # n-gon that moves every robot
             ring = Ring(r.witness["ticks"], tuple(r.witness["positions"]))
-            assert not rc_fixes_a_robot(ring, r.witness)
+            det = r.witness["detail"]
+            pairs = det["assignment"]
+            m = ring.ticks
+            assert sorted(t % m for _, t in pairs) == det["polygon"] == sorted(polygon_through(ring, det["polygon"][0]))
+            assert sorted(x for x, _ in pairs) == list(ring.positions)
+            assert all(x % m != t % m for x, t in pairs)
+            assert sum(arc_dist(x, t % m, m) for x, t in pairs) == d_star(ring)
         else:
             assert ("jointly" in r.reason) == (n == 3)
-
-
-def rc_fixes_a_robot(ring, witness):
-    poly = witness["detail"]["polygon"]
-    return any(x in poly for x in ring.positions)
 
 
 def test_a_rejected_model_of_a_weaker_query_falls_back_to_the_exact_one(monkeypatch):
