@@ -89,8 +89,9 @@ def _z3_tasks() -> list[str]:
     from proofs.claims import JOINTS
 
     ids = [c.id for c in CLAIMS if c.z3 and c.id not in Z3_ALIASES]
-    joined = {cid for j in JOINTS.values() for cid in j.members}
-    tasks = [j.id for j in JOINTS.values() if set(j.members) <= set(ids)] + [cid for cid in ids if cid not in joined]
+    used = [j for j in JOINTS.values() if set(j.members) <= set(ids)]
+    joined = {cid for j in used for cid in j.members}
+    tasks = [j.id for j in used] + [cid for cid in ids if cid not in joined]
     rank = {cid: k for k, cid in enumerate(Z3_ORDER)}
     return sorted(tasks, key=lambda t: rank.get(t, len(rank)))
 
