@@ -72,18 +72,26 @@ def make_mapper(jobs: int = 1, backend: str = "process", address: str | None = N
     return ProcessMapper(jobs, chunksize)
 
 
-def _ignore_sigint():
-    """Workers leave Ctrl-C to the parent, which stops the sweep and reports what finished."""
+def ignore_sigint():
+    """Pool initializer: workers leave Ctrl-C to the parent, which stops and reports what finished."""
     import signal
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def end_pool(pool: ProcessPoolExecutor, cancel: bool) -> None:
+    """Shut a pool down; after Ctrl-C (``cancel``) end its workers instead of waiting for them."""
+    if cancel:
+        for proc in list(getattr(pool, "_processes", {}).values()):
+            proc.terminate()
+    pool.shutdown(wait=not cancel, cancel_futures=True)
 
 
 def _fresh_worker():
     """Pool initializer: ignore Ctrl-C, and forget decision caches a forked worker inherited from the parent."""
     from scheduler_explorer import sweep
 
-    _ignore_sigint()
+    ignore_sigint()
     sweep._WORKERS.clear()
     _INSTALLED.clear()
 
@@ -218,10 +226,7 @@ class ProcessMapper:
         """Shut the pool down; after Ctrl-C (``cancel``) end the workers instead of waiting for them."""
         global _TABLE
         if self._pool is not None:
-            if cancel:
-                for proc in list(getattr(self._pool, "_processes", {}).values()):
-                    proc.terminate()
-            self._pool.shutdown(wait=not cancel, cancel_futures=True)
+            end_pool(self._pool, cancel)
             self._pool = None
         _TABLE = None
 

@@ -14,6 +14,7 @@ from model.classes import classify
 from model.geometry import Segment, all_rings, all_segments
 from proofs import enumeration
 from scheduler_explorer.explorer import ExploreSettings
+from scheduler_explorer.parallel import end_pool, ignore_sigint
 from scheduler_explorer.sweep import SweepResult, run_sweep
 from verify.ledger import (
     CLAIMS, HOLDS, REFUTED, THM_MAIN_PARTS, UNKNOWN, ClaimResult, MethodResult, combine,
@@ -71,12 +72,6 @@ Z3_ORDER = ("r-02+r-2:value", "r-2:value", "r-02", "thm-main:I3", "l-8", "thm-ma
             "r-2", "l-3", "thm-main:I4", "lem:n-robots", "l-4", "thm-main:I6", "r-1")
 
 
-def _ignore_sigint():
-    import signal
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
 def _z3_task(task, n, timeout) -> list:
     from proofs.claims import JOINTS
     from proofs.runner import run_claim, run_joint
@@ -102,7 +97,7 @@ def run_check(n: int, ticks: int, segment_length: int, settings: ExploreSettings
     t0 = time.perf_counter()
     # The solver runs in worker processes while this one explores: two by
     # default, since the exploration itself is mostly the faster part.
-    pool = ProcessPoolExecutor(max_workers=max(2, jobs), initializer=_ignore_sigint) if proofs else None
+    pool = ProcessPoolExecutor(max_workers=max(2, jobs), initializer=ignore_sigint) if proofs else None
     z3_futures = [pool.submit(_z3_task, task, n, timeout) for task in _z3_tasks()] if pool else []
     try:
         for ring in all_rings(n, ticks):
@@ -139,11 +134,8 @@ def run_check(n: int, ticks: int, segment_length: int, settings: ExploreSettings
         res.interrupted = True
     finally:
         if pool is not None:
-            if res.interrupted:
-                # Ctrl-C: the solver workers ignore SIGINT (no tracebacks); end them now.
-                for proc in list(getattr(pool, "_processes", {}).values()):
-                    proc.terminate()
-            pool.shutdown(wait=not res.interrupted, cancel_futures=True)
+            # Ctrl-C: the solver workers ignore SIGINT (no tracebacks); end them now.
+            end_pool(pool, cancel=res.interrupted)
     res.claims = decide_claims(res, proofs)
     res.seconds["total"] = time.perf_counter() - t0
     return res
