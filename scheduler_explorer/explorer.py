@@ -41,7 +41,9 @@ HOLDS, VIOLATED, UNKNOWN = "holds", "violated", "unknown"
 # compiled (``_explore_async_compiled``, numba) when numba is installed, else
 # in pure Python (``_explore_async_compact``).  COMPACT = False forces the
 # generic loop below; KERNEL (or the environment variable MINSUM_KERNEL)
-# = "python" forces the pure-Python compact loop.  Tests compare all three.
+# = "python" forces the pure-Python compact loop, "numba" the compiled one
+# everywhere; "auto" lets a sweep start in Python (``sweep.PYTHON_BUDGET``).
+# Tests compare all three.
 COMPACT = True
 KERNEL = os.environ.get("MINSUM_KERNEL", "auto")
 
@@ -51,6 +53,11 @@ def kernel() -> str:
     if KERNEL == "python" or _nb is None:
         return "python"
     return "numba"
+
+
+def compact_loop(settings: "ExploreSettings") -> bool:
+    """Whether ``explore_with`` runs these settings on a compact loop (Python or compiled)."""
+    return COMPACT and settings.scheduler == "async" and settings.reduction == "fast" and settings.cache
 
 
 @dataclass(frozen=True)
@@ -159,15 +166,19 @@ def _is_goal(spec: DomainSpec, pos) -> bool:
     return tuple(sorted(pos)) == segment_targets(Segment(spec.ticks, tuple(sorted(pos))))
 
 
-def explore_start(ticks: int, positions, settings: ExploreSettings, oracle=None) -> Exploration:
+def explore_start(ticks: int, positions, settings: ExploreSettings, oracle=None, *, loop: str | None = None,
+                  limit: int | None = None) -> Exploration:
     spec = DomainSpec(settings.domain, ticks)
     sem = Semantics(spec, settings.scheduler, settings.rigid, settings.delta)
     if oracle is None:
         oracle = (CachedOracle if settings.cache else NaiveOracle)(settings.algorithm, spec)
-    return explore_with(tuple(sorted(positions)), settings, sem, oracle)
+    return explore_with(tuple(sorted(positions)), settings, sem, oracle, loop=loop, limit=limit)
 
 
-def explore_with(start: tuple[int, ...], settings: ExploreSettings, sem: Semantics, oracle) -> Exploration:
+def explore_with(start: tuple[int, ...], settings: ExploreSettings, sem: Semantics, oracle, *,
+                 loop: str | None = None, limit: int | None = None) -> Exploration:
+    """``loop="python"`` keeps a compact exploration out of the compiled kernel; ``limit`` (the
+    pure-Python compact loop only) stops it after that many states, as an incomplete run."""
     spec = sem.spec
     m, circle = spec.ticks, spec.domain == "circle"
     spec.config(start)  # validates
@@ -181,9 +192,9 @@ def explore_with(start: tuple[int, ...], settings: ExploreSettings, sem: Semanti
     d_start = oracle.d_star(start)
     allowed = set(polys[0]) if len(polys) == 1 else None
     if COMPACT and sem.scheduler == "async" and settings.reduction == "fast" and isinstance(oracle, CachedOracle):
-        if kernel() == "numba" and len(start) <= 30 and m + 2 < 63 and _BitCodes.get(m, circle, sem.delta).CB * len(start) <= 128:
+        if loop != "python" and kernel() == "numba" and len(start) <= 30 and m + 2 < 63 and _BitCodes.get(m, circle, sem.delta).CB * len(start) <= 128:
             return _explore_async_compiled(start, settings, sem, oracle, polys, group, canon, d_start, allowed)
-        return _explore_async_compact(start, settings, sem, oracle, polys, group, canon, d_start, allowed)
+        return _explore_async_compact(start, settings, sem, oracle, polys, group, canon, d_start, allowed, limit)
 
     s0 = initial_state(start)
     c0 = canon.canon(s0)
@@ -408,7 +419,8 @@ def _acyclic(n_nodes: int, flat: array) -> bool:
     return seen == n_nodes
 
 
-def _explore_async_compact(start, settings, sem, oracle, polys, group, canon, d_start, allowed) -> Exploration:
+def _explore_async_compact(start, settings, sem, oracle, polys, group, canon, d_start, allowed,
+                           limit=None) -> Exploration:
     """``explore_with`` for ASYNC with the fast reduction, on packed states.
 
     Same states in the same order, same edges, same verdicts and first
@@ -428,7 +440,7 @@ def _explore_async_compact(start, settings, sem, oracle, polys, group, canon, d_
     choices_mask, dstar_mask = oracle.choices_mask, oracle.d_star_mask
     exact_choices, exact_dstar = oracle.exact_choices, oracle.exact_dstar
     goal_masks = _goal_masks(spec, n)
-    max_states = settings.max_states
+    max_states = settings.max_states if limit is None else min(limit, settings.max_states)
     unpack = codec.unpack
 
     s0 = codec.pack(canon.canon(initial_state(start)))

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from model.algorithms.registry import Algorithm, get_algorithm
 from model.classes import class_of
 from model.geometry import Ring, Segment, all_rings, all_segments
+from scheduler_explorer import explorer
 from scheduler_explorer.explorer import ExploreSettings, explore_start
 from scheduler_explorer.oracle import CachedOracle, DomainSpec, NaiveOracle
 from scheduler_explorer.properties import PROPERTY_NAMES
@@ -86,6 +87,14 @@ def settings_from_key(d: dict) -> ExploreSettings:
     return ExploreSettings(alg, d["domain"], d["scheduler"], d["rigid"], d["delta"], d["reduction"], d["cache"], d["max_states"])
 
 
+# The compiled kernel costs seconds of compiling on a machine's first run and about half a second of
+# loading in every process that uses it, while on small sweeps the pure-Python loop is about as fast
+# (5 @ 20, verify check --n 5's 32,009 states: 0.96 s against 0.82 s).  So each worker explores its
+# first PYTHON_BUDGET states in Python; a start that outgrows what is left is explored again by the
+# kernel, which then takes every later start.  The loops give identical results (tests/test_parallel.py).
+PYTHON_BUDGET = 50_000
+
+
 class _Worker:
     """Explores starts for one settings/ticks, keeping its decision cache between starts."""
 
@@ -95,9 +104,20 @@ class _Worker:
         self.with_traces = with_traces
         spec = DomainSpec(self.settings.domain, ticks)
         self.oracle = (CachedOracle if self.settings.cache else NaiveOracle)(self.settings.algorithm, spec)
+        adaptive = explorer.KERNEL == "auto" and explorer.kernel() == "numba" and explorer.compact_loop(self.settings)
+        self.python_left = PYTHON_BUDGET if adaptive else 0
+
+    def _explore(self, positions):
+        if self.python_left > 0:
+            limit = self.python_left
+            e = explore_start(self.ticks, positions, self.settings, oracle=self.oracle, loop="python", limit=limit)
+            self.python_left -= e.n_states
+            if e.complete or limit >= self.settings.max_states:
+                return e
+        return explore_start(self.ticks, positions, self.settings, oracle=self.oracle)
 
     def __call__(self, positions) -> StartResult:
-        e = explore_start(self.ticks, positions, self.settings, oracle=self.oracle)
+        e = self._explore(positions)
         cls = class_of(Ring(self.ticks, positions)) if self.settings.domain == "circle" else "segment"
         traces = ()
         if self.with_traces:

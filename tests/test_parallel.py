@@ -14,6 +14,7 @@ from scheduler_explorer.explorer import ExploreSettings, explore_with
 from scheduler_explorer.oracle import CachedOracle, DomainSpec, NaiveOracle, ring_canonical
 from scheduler_explorer.parallel import make_mapper
 from scheduler_explorer.semantics import AsyncCodec, Semantics, initial_state, successors
+import scheduler_explorer.sweep as sweep_mod
 from scheduler_explorer.sweep import run_sweep, starts_for
 
 PAPER = get_algorithm("paper")
@@ -51,13 +52,50 @@ def test_naive_mode_sweep_is_identical_n5(fast_5_20):
     assert _sweep(5, 20, NAIVE).starts == fast_5_20.starts
 
 
-@pytest.mark.parametrize("kernel", ["python", "generic"])
+@pytest.mark.parametrize("kernel", ["numba", "python", "generic"])
 def test_other_loops_give_the_same_sweep(kernel, fast_4_16, monkeypatch):
+    if kernel == "numba" and ex._nb is None:
+        pytest.skip("numba is not installed")
     if kernel == "generic":
         monkeypatch.setattr(ex, "COMPACT", False)
     else:
-        monkeypatch.setattr(ex, "KERNEL", "python")
+        monkeypatch.setattr(ex, "KERNEL", kernel)
     assert _sweep(4, 16, FAST).starts == fast_4_16.starts
+
+
+def _counting(monkeypatch, name):
+    calls = []
+    real = getattr(ex, name)
+
+    def wrapped(*a, **k):
+        out = real(*a, **k)
+        calls.append(out.n_states)
+        return out
+
+    monkeypatch.setattr(ex, name, wrapped)
+    return calls
+
+
+def test_a_sweep_starts_in_python_and_hands_over_to_the_kernel(fast_4_16, monkeypatch):
+    if ex._nb is None:
+        pytest.skip("numba is not installed")
+    monkeypatch.setattr(ex, "KERNEL", "auto")
+    monkeypatch.setattr(sweep_mod, "PYTHON_BUDGET", 300)
+    monkeypatch.setattr(sweep_mod, "_WORKERS", {})  # a fresh worker, with the whole budget
+    python, compiled = _counting(monkeypatch, "_explore_async_compact"), _counting(monkeypatch, "_explore_async_compiled")
+    assert _sweep(4, 16, FAST).starts == fast_4_16.starts
+    # Python until the budget ran out inside a start (cut short at what was left), that start again and
+    # every later one compiled.
+    assert sum(python) == 300 and len(python) + len(compiled) == len(fast_4_16.starts) + 1
+    assert compiled and python[-1] < fast_4_16.starts[len(python) - 1].states == compiled[0]
+
+
+def test_small_sweeps_stay_in_python(monkeypatch):
+    monkeypatch.setattr(ex, "KERNEL", "auto")
+    monkeypatch.setattr(sweep_mod, "_WORKERS", {})
+    compiled = _counting(monkeypatch, "_explore_async_compiled")
+    _sweep(4, 16, FAST)
+    assert compiled == []
 
 
 @pytest.mark.parametrize("n, m", [(4, 16), (5, 20)])
