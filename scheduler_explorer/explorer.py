@@ -286,7 +286,7 @@ def explore_with(start: tuple[int, ...], settings: ExploreSettings, sem: Semanti
                     flag("min_sum", Violation("min_sum", idx, nxt, {
                         "text": f"a move of {t.moved_ticks} tick(s) changes D* from {dpos} to {after}",
                         "d_star_before": dpos, "d_star_after": after, "ticks_moved": t.moved_ticks}))
-    if complete:
+    if complete and "terminates" not in violations:  # a deadlock decided it already
         cyc = _find_fair_cycle(states, edges, self_loops, terminal, canon, sem, oracle, start, index)
         if cyc is not None:
             flag("terminates", cyc)
@@ -572,13 +572,14 @@ def _explore_async_compact(start, settings, sem, oracle, polys, group, canon, d_
     # 3 * D* + sum(2 idle, 1 committed but not moved, 3 moved) (a Look by 1, a
     # Stop by 1, a Move by at least 3 - 2), and that is invariant under the
     # reduction; so the cycle search runs only where it can find something.
-    # (A Stop needs delta >= 1 moved ticks for this.)
-    if complete and (counts["min_sum"] or sem.delta < 1) and not _acyclic(len(states), edges):
+    # (A Stop needs delta >= 1 moved ticks for this.)  A deadlock already decides terminates, and a
+    # cycle would come after it in the order violations are reported, so it is not searched for.
+    if (complete and "terminates" not in violations and (counts["min_sum"] or sem.delta < 1)
+            and not _acyclic(len(states), edges)):
         cyc = _fair_cycle_in_components(_scc_labels_py(len(states), edges), edges, state_seq, canon, sem, oracle, start)
         if cyc is not None:
             counts["terminates"] += 1
-            if "terminates" not in violations:
-                violations["terminates"] = cyc
+            violations["terminates"] = cyc
     return Exploration(settings, sem, start, polys, group, state_seq, parent, edge_seq, self_loops, violations,
                        counts, complete, goal, dead, coll, oracle, canon)
 
@@ -1480,6 +1481,14 @@ def _fill_classes(oracle, tbl: "_ClassArrays", masks) -> None:
         tbl.add(cm, got, dv)
 
 
+def _int_array(a) -> array:
+    """An int32 numpy array as an ``array("i")``, copied once (``tobytes`` would copy it twice)."""
+    out = array("i")
+    if a.size:  # memoryview cannot cast an empty view
+        out.frombytes(memoryview(_np.ascontiguousarray(a)).cast("B"))
+    return out
+
+
 def _grow_rows(a, cap, fill=0):
     b = _np.full((cap,) + a.shape[1:], fill, a.dtype)
     b[:len(a)] = a
@@ -1535,8 +1544,7 @@ def _explore_async_compiled(start, settings, sem, oracle, polys, group, canon, d
     ns, ne = int(ctr[_C_NS]), int(ctr[_C_NE])
     complete = bool(ctr[_C_COMPLETE])
     states = RowStates(bits, S[:ns])
-    parent_a = array("i", parent[:ns].tobytes())
-    flat = array("i", E[:ne].tobytes())
+    parent_a, flat = _int_array(parent[:ns]), _int_array(E[:ne])
     self_loops = ArrayActorSets(loops[:ns])
     terminal = set(_np.flatnonzero(term[:ns]).tolist())
     violations: dict[str, Violation] = {}
@@ -1587,13 +1595,12 @@ def _explore_async_compiled(start, settings, sem, oracle, polys, group, canon, d
                     violations["reaches_optimum"] = Violation("reaches_optimum", gi, None, {
                         "text": f"the robots stop on the polygon {sorted(pos)}, which costs {cost} from the start, more than D* = {d_start}",
                         "polygon": sorted(pos), "cost": cost, "d_star": d_start})
-    if complete and (vc[_P_MIN] or sem.delta < 1):
+    if complete and "terminates" not in violations and (vc[_P_MIN] or sem.delta < 1):  # as in the compact loop
         label = _k_scc(ns, E, ne)
         cyc = _fair_cycle_in_components(label, flat, states, canon, sem, oracle, start)
         if cyc is not None:
             counts["terminates"] += 1
-            if "terminates" not in violations:
-                violations["terminates"] = cyc
+            violations["terminates"] = cyc
     return Exploration(settings, sem, start, polys, group, states, parent_a, FlatEdges(flat), self_loops, violations,
                        counts, complete, n_goal, int(ctr[_C_DEAD]), int(ctr[_C_COLL]), oracle, canon)
 

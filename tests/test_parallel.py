@@ -201,6 +201,28 @@ def test_compact_loops_equal_the_generic_loop(case, monkeypatch):
             assert got[loop] == got["generic"], (loop, start)
 
 
+@pytest.mark.parametrize("loop", _loops())
+def test_the_cycle_search_runs_only_while_terminates_is_undecided(loop, monkeypatch):
+    # bug-longer-arc at 4 @ 16 breaks min_sum (so cycles are possible) both with and without deadlocks
+    alg = get_algorithm("bug-longer-arc")
+    spec = DomainSpec("circle", 16)
+    sem, settings, oracle = Semantics(spec), ExploreSettings(alg), CachedOracle(alg, spec)
+    searched = []
+    name = "_find_fair_cycle" if loop == "generic" else "_fair_cycle_in_components"
+    real = getattr(ex, name)
+    monkeypatch.setattr(ex, name, lambda *a: searched.append(a[7 if loop == "generic" else 6]) or real(*a))
+    if loop == "generic":
+        monkeypatch.setattr(ex, "COMPACT", False)
+    else:
+        monkeypatch.setattr(ex, "KERNEL", loop)
+    got = {s: explore_with(s, settings, sem, oracle) for s in starts_for("circle", 4, 16)}
+    deadlocked = {s for s, e in got.items() if "terminates" in e.violations}
+    cyclic = {s for s, e in got.items() if "min_sum" in e.violations} - deadlocked
+    assert deadlocked and cyclic and not deadlocked & set(searched)
+    assert all(e.violations["terminates"].cycle is None for e in got.values() if "terminates" in e.violations)
+    assert set(searched) <= cyclic if loop == "python" else set(searched) == (cyclic if loop == "numba" else set(got) - deadlocked)
+
+
 def test_symmetric_and_cyclic_cases_are_covered(monkeypatch):
     """The cases above do reach the group canonicalisation, collisions, deadlocks and fair cycles."""
     seen = set()
