@@ -14,6 +14,16 @@ Every run is a fresh child process, so "peak MiB" is that run's own: the
 largest resident set of the run's process or of any of its worker processes
 (getrusage maxrss), decision caches and numba's compiled code included.
 
+Summaries rows ("fast + summaries"): the same sweep with ``run_sweep(shared=True)`` -- starts in
+increasing D*, each stopping where its runs reach the configuration of a start explored before
+(see scheduler_explorer/explorer.py, "summaries of explored starts").  They explore far fewer
+states, so their states per second are not comparable; their speed-up column is the time naive
+mode would need for the plain sweep's states (at naive mode's rate) over their wall time.
+
+Where the plain sweep is too long for one run (PLAIN_STRIDE: 6 @ 36), the plain fast rows run on
+every k-th start and the plain total is extrapolated from them (marked ~); the starts that hit
+the state bound make that a lower bound.
+
 The SPIN row (``--spin K``, default 4; 0 leaves it out, and it is left out
 when spin or a C compiler is missing) runs SPIN on the exported Promela
 models of the K starts with the most states (of those with at most
@@ -44,6 +54,8 @@ from scheduler_explorer.sweep import run_sweep, starts_for  # noqa: E402
 SWEEPS = ((5, 20), (5, 30), (6, 24), (7, 28), (6, 36))
 NAIVE_SAMPLE_STATES = 10_000  # naive mode stops sampling once it has seen about this many states
 SPIN_MAX_STATES = 5_000  # larger exported tables exhaust the memory of spin's parser
+PLAIN_STRIDE = {(6, 36): 100}  # plain fast mode on every k-th start only: about 2.4e9 states in all
+SHARED_JOBS = {(6, 36): (2,)}  # summaries rows with these job counts only (one is about 20 minutes)
 
 
 def _peak_mib() -> float:
@@ -52,21 +64,23 @@ def _peak_mib() -> float:
     return max(own, kids) / 1024.0
 
 
-def _child(conn, n, m, settings, jobs, starts):
+def _child(conn, n, m, settings, jobs, starts, shared):
     t = time.perf_counter()
     with make_mapper(jobs) as mp:
-        r = run_sweep(n, m, settings, mapper=mp.map, with_traces=False, starts=starts)
+        r = run_sweep(n, m, settings, mapper=mp.map, with_traces=False, starts=starts, shared=shared)
     secs = time.perf_counter() - t
     sizes = {s.positions: s.states for s in r.starts}
-    conn.send((len(r.starts), r.total_states, r.total_transitions, secs, _peak_mib(), sizes))
+    unknown = sum(1 for s in r.starts if not s.complete)
+    conn.send((len(r.starts), r.total_states, r.total_transitions, secs, _peak_mib(), sizes, unknown))
     conn.close()
 
 
-def timed(n, m, settings, jobs, starts=None):
-    """(starts, states, transitions, wall seconds, peak MiB, {start: states}) of one sweep, in a fresh process."""
+def timed(n, m, settings, jobs, starts=None, shared=False):
+    """(starts, states, transitions, wall seconds, peak MiB, {start: states}, starts left incomplete by the
+    state bound) of one sweep, in a fresh process."""
     ctx = multiprocessing.get_context("fork")
     here, there = ctx.Pipe(duplex=False)
-    proc = ctx.Process(target=_child, args=(there, n, m, settings, jobs, starts))
+    proc = ctx.Process(target=_child, args=(there, n, m, settings, jobs, starts, shared))
     proc.start()
     there.close()
     try:
@@ -104,6 +118,10 @@ def spin_row(n, m, alg, starts) -> str | None:
             f"{states / max(search, 1e-9):,.0f} | - | - |")
 
 
+def _bound_note(unknown: int) -> str:
+    return f"; {unknown} starts stopped at the state bound, verdicts unknown" if unknown else ""
+
+
 def _ordinal(k: int) -> str:
     return f"{k}{'th' if 10 <= k % 100 <= 20 else {1: 'st', 2: 'nd', 3: 'rd'}.get(k % 10, 'th')}"
 
@@ -113,6 +131,7 @@ def main(argv=None) -> int:
     p.add_argument("--only", action="append", default=[], help="N:M sweep to run (repeatable); default all")
     p.add_argument("--jobs", type=int, action="append", help="job counts for fast mode (default 1 and 2)")
     p.add_argument("--no-naive", action="store_true")
+    p.add_argument("--no-shared", action="store_true", help="leave out the rows with summaries")
     p.add_argument("--spin", type=int, default=4, metavar="K", help="SPIN on the K largest starts per sweep (0: none)")
     args = p.parse_args(argv)
     try:
@@ -123,28 +142,45 @@ def main(argv=None) -> int:
     alg = get_algorithm("paper")
     fast = ExploreSettings(alg)
     naive = ExploreSettings(alg, reduction="naive", cache=False)
+    # numba compiles the kernel on its first use on a machine; do that in a throwaway process, so
+    # that every timed run loads it from numba's cache as a user's process does
+    timed(3, 9, fast, 1, shared=True)
     print("| sweep | starts | reduced states | transitions | mode | wall s | states/s | peak MiB | speed-up vs naive |")
     print("|---|---|---|---|---|---|---|---|---|", flush=True)
     for n, m in sweeps:
         all_starts = starts_for("circle", n, m)
-        rows = [(f"fast, --jobs {j}", timed(n, m, fast, j)) for j in jobs]
+        stride = PLAIN_STRIDE.get((n, m), 1)
+        plain = None if stride == 1 else all_starts[::stride]
+        note = "" if stride == 1 else f" (every {_ordinal(stride)} start: {len(plain)} starts)"
+        rows = [(f"fast, --jobs {j}{note}", timed(n, m, fast, j, plain)) for j in jobs]
         naive_rate = None
         if not args.no_naive:
             # Naive mode on every k-th start: the largest k whose sample has NAIVE_SAMPLE_STATES
             # states by the fast run's counts (the same as naive mode's).
             sizes = rows[0][1][5]
-            k = next(k for k in range(len(all_starts), 0, -1)
-                     if k == 1 or sum(sizes[p] for p in all_starts[::k]) >= NAIVE_SAMPLE_STATES)
-            sample = all_starts[::k]
-            ns, states, trans, secs, peak, _ = timed(n, m, naive, 1, sample)
+            base = all_starts if plain is None else plain
+            k = next(k for k in range(len(base), 0, -1)
+                     if k == 1 or sum(sizes[p] for p in base[::k]) >= NAIVE_SAMPLE_STATES)
+            sample = base[::k]
+            ns, states, trans, secs, peak, _, _ = timed(n, m, naive, 1, sample)
             naive_rate = states / secs
-            label = "naive" + ("" if k == 1 else f" (every {_ordinal(k)} start: {len(sample)} starts)")
+            label = "naive" + ("" if k * stride == 1 else f" (every {_ordinal(k * stride)} start: {len(sample)} starts)")
             print(f"| {n} @ {m} | {ns} | {states} | {trans} | {label} | {secs:.1f} | {naive_rate:,.0f} | {peak:.0f} | 1.0 |")
-        for label, (ns, states, trans, secs, peak, _) in rows:
+        for label, (ns, states, trans, secs, peak, _, unknown) in rows:
+            label += _bound_note(unknown)
             rate = states / secs
             ratio = f"{rate / naive_rate:.1f}" if naive_rate else "-"
             print(f"| {n} @ {m} | {ns} | {states} | {trans} | {label} | {secs:.1f} | {rate:,.0f} | {peak:.0f} | {ratio} |",
                   flush=True)
+        if not args.no_shared:
+            plain_states = rows[0][1][1] * len(all_starts) / rows[0][1][0]
+            approx = "" if stride == 1 else "~"
+            for j in SHARED_JOBS.get((n, m), jobs):
+                ns, states, trans, secs, peak, _, unknown = timed(n, m, fast, j, shared=True)
+                ratio = f"{approx}{plain_states / naive_rate / secs:.0f}" if naive_rate else "-"
+                print(f"| {n} @ {m} | {ns} | {states} | {trans} | fast + summaries, --jobs {j} (plain: "
+                      f"{approx}{plain_states:,.0f} states{_bound_note(unknown)}) | {secs:.1f} | {states / secs:,.0f} | {peak:.0f} | {ratio} |",
+                      flush=True)
         if args.spin > 0:
             sizes = rows[0][1][5]
             largest = sorted((p for p in sizes if sizes[p] <= SPIN_MAX_STATES), key=lambda p: (-sizes[p], p))

@@ -55,6 +55,11 @@ def kernel() -> str:
     return "numba"
 
 
+def summaries_supported(settings: "ExploreSettings") -> bool:
+    """Whether explorations with these settings can use and make summaries (``explore_with(summarise=True)``)."""
+    return compact_loop(settings) and kernel() == "numba" and settings.domain == "circle"
+
+
 def compact_loop(settings: "ExploreSettings") -> bool:
     """Whether ``explore_with`` runs these settings on a compact loop (Python or compiled)."""
     return COMPACT and settings.scheduler == "async" and settings.reduction == "fast" and settings.cache
@@ -104,6 +109,8 @@ class Exploration:
     collision_states: int
     oracle: object
     canonicalizer: object
+    summary: tuple | None = None  # (canonical bit set, targets, goal positions, flags): see "summaries of explored starts"
+    leaves: int = 0  # all-idle states not explored further, being summarised starts
 
     @property
     def n_states(self) -> int:
@@ -167,18 +174,20 @@ def _is_goal(spec: DomainSpec, pos) -> bool:
 
 
 def explore_start(ticks: int, positions, settings: ExploreSettings, oracle=None, *, loop: str | None = None,
-                  limit: int | None = None) -> Exploration:
+                  limit: int | None = None, summarise: bool = False) -> Exploration:
     spec = DomainSpec(settings.domain, ticks)
     sem = Semantics(spec, settings.scheduler, settings.rigid, settings.delta)
     if oracle is None:
         oracle = (CachedOracle if settings.cache else NaiveOracle)(settings.algorithm, spec)
-    return explore_with(tuple(sorted(positions)), settings, sem, oracle, loop=loop, limit=limit)
+    return explore_with(tuple(sorted(positions)), settings, sem, oracle, loop=loop, limit=limit, summarise=summarise)
 
 
 def explore_with(start: tuple[int, ...], settings: ExploreSettings, sem: Semantics, oracle, *,
-                 loop: str | None = None, limit: int | None = None) -> Exploration:
+                 loop: str | None = None, limit: int | None = None, summarise: bool = False) -> Exploration:
     """``loop="python"`` keeps a compact exploration out of the compiled kernel; ``limit`` (the
-    pure-Python compact loop only) stops it after that many states, as an incomplete run."""
+    pure-Python compact loop only) stops it after that many states, as an incomplete run.
+    ``summarise`` (the compiled kernel on the circle only; see "summaries of explored starts") uses
+    the summaries registered with ``oracle`` and returns this start's in ``Exploration.summary``."""
     spec = sem.spec
     m, circle = spec.ticks, spec.domain == "circle"
     spec.config(start)  # validates
@@ -193,7 +202,8 @@ def explore_with(start: tuple[int, ...], settings: ExploreSettings, sem: Semanti
     allowed = set(polys[0]) if len(polys) == 1 else None
     if COMPACT and sem.scheduler == "async" and settings.reduction == "fast" and isinstance(oracle, CachedOracle):
         if loop != "python" and kernel() == "numba" and len(start) <= 30 and m + 2 < 63 and _BitCodes.get(m, circle, sem.delta).CB * len(start) <= 128:
-            return _explore_async_compiled(start, settings, sem, oracle, polys, group, canon, d_start, allowed)
+            return _explore_async_compiled(start, settings, sem, oracle, polys, group, canon, d_start, allowed,
+                                           summarise and circle)
         return _explore_async_compact(start, settings, sem, oracle, polys, group, canon, d_start, allowed, limit)
 
     s0 = initial_state(start)
@@ -742,6 +752,8 @@ _K_DONE, _K_NEED_CLASS, _K_NEED_SPACE = 0, 1, 2
 # counters
 _C_NS, _C_NE, _C_IDX, _C_NGOAL, _C_DEAD, _C_COLL, _C_COMPLETE, _C_NEED = range(8)
 _P_COLL, _P_MIN, _P_TI, _P_TERM = 0, 1, 2, 3
+# acc: targets committed here, and what the summarised starts reached add ("summaries of explored starts")
+_A_TLOCAL, _A_TLEAF, _A_PLEAF, _A_FLEAF, _A_LEAVES = range(5)
 _NEED_MAX = 512
 
 if _nb is not None:
@@ -1042,6 +1054,17 @@ if _nb is not None:
         return ok
 
     @_njit
+    def _k_mask_back(mask, sign, shift, m, circle):
+        """A bit set of canonical positions mapped back as ``_k_world_options`` maps targets."""
+        ish = (-sign * shift) % m if circle else shift
+        out = 0
+        for t in range(64):
+            if (mask >> t) & 1:
+                v = sign * t + ish
+                out |= 1 << (v % m if circle else v)
+        return out
+
+    @_njit
     def _k_is_goal(codes, n, F, goals_mask):
         mask = 0
         for q in range(n):
@@ -1056,8 +1079,8 @@ if _nb is not None:
 
     @_njit
     def _k_explore(n, m, circle, delta, rigid, F, garr, allowed, has_allowed, goals_mask, max_states,
-                   ckeys, cvals, copt_cnt, copt_t, copt_d, cdstar,
-                   S, htab, parent, term, loops, E, goals, ctr, vcount, vfirst, need):
+                   ckeys, cvals, copt_cnt, copt_t, copt_d, cdstar, sT, sP, sF, dstart,
+                   S, htab, parent, term, loops, E, goals, ctr, vcount, vfirst, need, acc):
         SX, ST, SD, TM, CB = F[0], F[1], F[2], F[3], F[4]
         pos = _np.empty(n, _np.int64)
         gr = _np.empty(4 * n, _np.int64)
@@ -1119,6 +1142,14 @@ if _nb is not None:
                     look += 1
                 ctr[_C_IDX] = idx
                 return _K_NEED_CLASS
+            if dstart >= 0 and n_idle == n and idx != 0 and sF[e] >= 0 and cdstar[e] < dstart:
+                # the configuration of a start explored before, of smaller D*: take over its summary
+                acc[_A_TLEAF] |= _k_mask_back(sT[e], sg, sh, m, circle)
+                acc[_A_PLEAF] |= _k_mask_back(sP[e], sg, sh, m, circle)
+                acc[_A_FLEAF] |= sF[e]
+                acc[_A_LEAVES] += 1
+                idx += 1
+                continue
             if ctr[_C_NS] + 3 * n + 1 > cap or ctr[_C_NE] + 3 * n + 1 > ecap:
                 ctr[_C_IDX] = idx
                 return _K_NEED_SPACE
@@ -1153,6 +1184,7 @@ if _nb is not None:
                         for q in range(n):
                             row[q] = codes[q]
                         row[i] = c + ((t + 1) << ST) + (d << SD)
+                        acc[_A_TLOCAL] |= 1 << t
                         _k_canon_state(row, n, m, circle, F, garr, img, best)
                         j, added = _k_find_or_add(S, htab, row, n, CB, ctr, parent, idx, max_states)
                         if j < 0:
@@ -1434,13 +1466,17 @@ class _ClassArrays:
         self.copt_t = _np.full((cap, n, 2), -1, _np.int64)
         self.copt_d = _np.zeros((cap, n, 2), _np.int64)
         self.cdstar = _np.zeros(cap, _np.int64)
+        # a summarised start's targets, goal positions and flags ("summaries of explored starts"); sF = -1: none
+        self.sT = _np.zeros(cap, _np.int64)
+        self.sP = _np.zeros(cap, _np.int64)
+        self.sF = _np.full(cap, -1, _np.int64)
 
     def _grow(self):
         cap = 2 * len(self.cdstar)
-        for name in ("copt_cnt", "copt_t", "copt_d", "cdstar"):
+        for name in ("copt_cnt", "copt_t", "copt_d", "cdstar", "sT", "sP", "sF"):
             a = getattr(self, name)
             b = _np.zeros((cap,) + a.shape[1:], a.dtype)
-            if name == "copt_t":
+            if name in ("copt_t", "sF"):
                 b[:] = -1
             b[:len(a)] = a
             setattr(self, name, b)
@@ -1495,7 +1531,8 @@ def _grow_rows(a, cap, fill=0):
     return b
 
 
-def _explore_async_compiled(start, settings, sem, oracle, polys, group, canon, d_start, allowed) -> Exploration:
+def _explore_async_compiled(start, settings, sem, oracle, polys, group, canon, d_start, allowed,
+                            summarise=False) -> Exploration:
     """``_explore_async_compact`` with the loop compiled (see the comment at the top of this section)."""
     spec = sem.spec
     m, circle = spec.ticks, spec.domain == "circle"
@@ -1517,6 +1554,7 @@ def _explore_async_compiled(start, settings, sem, oracle, polys, group, canon, d
     vcount = _np.zeros(5, _np.int64)
     vfirst = _np.full((5, 6), -1, _np.int64)
     need = _np.zeros(_NEED_MAX, _np.int64)
+    acc = _np.zeros(5, _np.int64)
     S[0] = sorted(bits.code(r) for r in canon.canon(initial_state(start)))
     parent[0] = -1
     _k_rehash(S, 1, n, bits.CB, htab)
@@ -1526,7 +1564,8 @@ def _explore_async_compiled(start, settings, sem, oracle, polys, group, canon, d
         status = _k_explore(n, m, circle, sem.delta, sem.rigid, bits.F, garr, allowed_bits,
                             allowed is not None, goals_mask, settings.max_states,
                             tbl.ckeys, tbl.cvals, tbl.copt_cnt, tbl.copt_t, tbl.copt_d, tbl.cdstar,
-                            S, htab, parent, term, loops, E, goals, ctr, vcount, vfirst, need)
+                            tbl.sT, tbl.sP, tbl.sF, d_start if summarise else -1,
+                            S, htab, parent, term, loops, E, goals, ctr, vcount, vfirst, need, acc)
         if status == _K_DONE:
             break
         if status == _K_NEED_CLASS:
@@ -1595,14 +1634,108 @@ def _explore_async_compiled(start, settings, sem, oracle, polys, group, canon, d
                     violations["reaches_optimum"] = Violation("reaches_optimum", gi, None, {
                         "text": f"the robots stop on the polygon {sorted(pos)}, which costs {cost} from the start, more than D* = {d_start}",
                         "polygon": sorted(pos), "cost": cost, "d_star": d_start})
+    leaves = int(acc[_A_LEAVES])
+    if leaves:
+        complete = _apply_leaves(acc, start, m, d_start, allowed, counts, violations, complete)
     if complete and "terminates" not in violations and (vc[_P_MIN] or sem.delta < 1):  # as in the compact loop
         label = _k_scc(ns, E, ne)
         cyc = _fair_cycle_in_components(label, flat, states, canon, sem, oracle, start)
         if cyc is not None:
             counts["terminates"] += 1
             violations["terminates"] = cyc
+    summary = None
+    if summarise:
+        goal_bits = 0
+        for gi in goals[:n_goal].tolist():
+            for x in states[gi]:
+                goal_bits |= 1 << x[0]
+        summary = _summary(start, m, canon.group, int(acc[_A_TLOCAL]) | int(acc[_A_TLEAF]),
+                           goal_bits | int(acc[_A_PLEAF]), violations, complete)
     return Exploration(settings, sem, start, polys, group, states, parent_a, FlatEdges(flat), self_loops, violations,
-                       counts, complete, n_goal, int(ctr[_C_DEAD]), int(ctr[_C_COLL]), oracle, canon)
+                       counts, complete, n_goal, int(ctr[_C_DEAD]), int(ctr[_C_COLL]), oracle, canon, summary, leaves)
+
+
+# --- summaries of explored starts -------------------------------------------
+# A state in which every robot is idle is the start of its configuration: what
+# can happen from it is what can happen from that start, up to an isometry.  So
+# once a start B has been explored, a later exploration that reaches an all-idle
+# state of B's configuration need not go on from it, if it learns what B's runs
+# can do: reach a collision, a min_sum violation or a deadlock / fair cycle
+# (start-independent), commit to which targets and stop on which polygons (in
+# B's canonical coordinates; the later start checks them against its own fixed
+# polygon and D*).  Starts are explored in increasing D*, and only a start of
+# smaller D* than the current one is used, so every summary used is final; the
+# verdicts are the same as without summaries whenever both explorations are
+# complete (tests/test_parallel.py), but states, counts and first violations
+# are not, so a sweep with summaries keeps no traces.
+_F_COLL, _F_MIN, _F_TERM, _F_INCOMPLETE = 1, 2, 4, 8
+_FLAG_PROPS = ((_F_COLL, "collision_free"), (_F_MIN, "min_sum"), (_F_TERM, "terminates"))
+
+
+def register_summary(oracle, summary: tuple[int, int, int, int]) -> None:
+    """Let explorations with ``oracle`` use an explored start's summary."""
+    cm, targets, goals, flags = summary
+    tbl = _class_arrays(oracle, cm.bit_count())
+    e = _k_class_lookup(tbl.ckeys, tbl.cvals, cm)
+    if e < 0:
+        _fill_classes(oracle, tbl, [cm])
+        e = _k_class_lookup(tbl.ckeys, tbl.cvals, cm)
+    tbl.sT[e], tbl.sP[e], tbl.sF[e] = targets, goals, flags
+
+
+def clear_summaries(oracle) -> None:
+    """Forget every summary registered with ``oracle``."""
+    for tbl in getattr(oracle, "compiled", {}).values():
+        tbl.sF[:] = -1
+
+
+def _bits(mask: int) -> list[int]:
+    return [t for t in range(mask.bit_length()) if (mask >> t) & 1]
+
+
+def _apply_leaves(acc, start, m, d_start, allowed, counts, violations, complete) -> bool:
+    """The summarised starts' part of the verdicts; returns whether the exploration is still complete."""
+    flags = int(acc[_A_FLEAF])
+    via = "a run reaches an all-idle configuration of a start explored before (smaller D*) whose runs "
+    for bit, prop in _FLAG_PROPS:
+        if flags & bit:
+            counts[prop] += 1
+            violations.setdefault(prop, Violation(prop, 0, None, {"text": via + f"violate {prop}", "summary": True}))
+    if allowed is not None:
+        bad = [t for t in _bits(int(acc[_A_TLEAF])) if t not in allowed]
+        if bad:
+            counts["target_invariance"] += 1
+            violations.setdefault("target_invariance", Violation("target_invariance", 0, None, {
+                "text": via + f"commit to {bad}, not vertices of the polygon {sorted(allowed)} fixed at the start",
+                "targets": bad, "polygon": sorted(allowed), "summary": True}))
+    goal = _bits(int(acc[_A_PLEAF]))
+    n = len(start)
+    for o in range(m // n):
+        pos = tuple(t for t in goal if t % (m // n) == o)
+        if len(pos) == n and matching_cost(start, pos, m) != d_start:
+            counts["reaches_optimum"] += 1
+            violations.setdefault("reaches_optimum", Violation("reaches_optimum", 0, None, {
+                "text": via + f"stop on the polygon {list(pos)}, which costs {matching_cost(start, pos, m)} from the start, "
+                        f"more than D* = {d_start}", "polygon": list(pos), "summary": True}))
+    return complete and not flags & _F_INCOMPLETE
+
+
+def _summary(start, m, group, targets: int, goals: int, violations, complete) -> tuple[int, int, int, int]:
+    """(canonical bit set, targets, goal positions, flags) of an explored start, in canonical coordinates."""
+    def image(mask, sign, shift):
+        out = 0
+        for t in _bits(mask):
+            out |= 1 << ((sign * t + shift) % m)
+        return out
+
+    # the stored states are representatives under ``group``: the runs reach their images too
+    for g in group:
+        targets |= image(targets, g.sign, g.shift)
+        goals |= image(goals, g.sign, g.shift)
+    n = len(start)
+    cm, sg, sh, _ = _k_canon_pos(_np.array(start, _np.int64), n, m, True, _np.empty(4 * n, _np.int64), _np.empty(n, _np.int64))
+    flags = sum(bit for bit, prop in _FLAG_PROPS if prop in violations) | (0 if complete else _F_INCOMPLETE)
+    return int(cm), image(targets, sg, sh), image(goals, sg, sh), flags
 
 
 def _find_fair_cycle(states, edges, self_loops, terminal, canon, sem, oracle, start, index):

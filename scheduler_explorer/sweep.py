@@ -9,10 +9,13 @@ results are sorted by start.
 
 from __future__ import annotations
 
+import os
+import time
 from dataclasses import dataclass, field
 
 from model.algorithms.registry import Algorithm, get_algorithm
 from model.classes import class_of
+from model.costs import d_star
 from model.geometry import Ring, Segment, all_rings, all_segments
 from scheduler_explorer import explorer
 from scheduler_explorer.explorer import ExploreSettings, explore_start
@@ -31,6 +34,7 @@ class StartResult:
     complete: bool
     verdicts: tuple[tuple[str, str], ...]
     traces: tuple[tuple[str, dict], ...] = ()
+    summary: tuple[int, int, int, int] | None = None  # with summaries (``run_sweep(shared=True)``) only
 
     def verdict(self, prop: str) -> str:
         return dict(self.verdicts)[prop]
@@ -43,6 +47,7 @@ class SweepResult:
     n: int
     starts: list[StartResult] = field(default_factory=list)
     interrupted: bool = False
+    shared: bool = False  # explored with summaries (``run_sweep(shared=True)``): verdicts only
 
     @property
     def total_states(self) -> int:
@@ -106,8 +111,25 @@ class _Worker:
         self.oracle = (CachedOracle if self.settings.cache else NaiveOracle)(self.settings.algorithm, spec)
         adaptive = explorer.KERNEL == "auto" and explorer.kernel() == "numba" and explorer.compact_loop(self.settings)
         self.python_left = PYTHON_BUDGET if adaptive else 0
+        self.sweep = None  # the shared sweep whose summaries are registered with the oracle
+        self.learned = 0  # how many of them (a sweep's list only ever grows)
 
-    def _explore(self, positions):
+    def learn(self, sweep, summaries) -> None:
+        """Register the summaries of this sweep not seen yet; those of an earlier sweep are dropped,
+        so what a start can use depends on its sweep alone."""
+        if sweep != self.sweep:
+            explorer.clear_summaries(self.oracle)
+            self.sweep, self.learned = sweep, 0
+        for sm in summaries[self.learned:]:
+            explorer.register_summary(self.oracle, sm)
+        self.learned = len(summaries)
+
+    def _explore(self, positions, summarise=False):
+        if summarise:
+            e = explore_start(self.ticks, positions, self.settings, oracle=self.oracle, summarise=True)
+            if e.summary is not None:
+                explorer.register_summary(self.oracle, e.summary)
+            return e
         if self.python_left > 0:
             limit = self.python_left
             e = explore_start(self.ticks, positions, self.settings, oracle=self.oracle, loop="python", limit=limit)
@@ -116,43 +138,86 @@ class _Worker:
                 return e
         return explore_start(self.ticks, positions, self.settings, oracle=self.oracle)
 
-    def __call__(self, positions) -> StartResult:
-        e = self._explore(positions)
+    def __call__(self, positions, summarise=False) -> StartResult:
+        e = self._explore(positions, summarise)
         cls = class_of(Ring(self.ticks, positions)) if self.settings.domain == "circle" else "segment"
         traces = ()
         if self.with_traces:
             traces = tuple((p, e.trace(p)) for p in PROPERTY_NAMES if p in e.violations)
         return StartResult(tuple(positions), cls, e.n_states, e.n_transitions, e.complete,
-                           tuple(e.verdicts().items()), traces)
+                           tuple(e.verdicts().items()), traces, e.summary)
 
 
 _WORKERS: dict = {}
 
 
-def explore_one(args) -> StartResult:
-    """Top-level (picklable) entry for worker processes: (settings_key, ticks, positions, with_traces)."""
-    key, ticks, positions, with_traces = args
+def worker_for(key: dict, ticks: int, with_traces: bool) -> _Worker:
+    """This process's worker for (settings key, ticks, with_traces)."""
     wk = (repr(sorted(key.items())), ticks, with_traces)
     w = _WORKERS.get(wk)
     if w is None:
         # One cache per worker process: the decision cache is what makes sweeps fast.
         _WORKERS.clear()
         w = _WORKERS[wk] = _Worker(key, ticks, with_traces)
-    return w(positions)
+    return w
+
+
+def explore_one(args) -> StartResult:
+    """Top-level (picklable) entry for worker processes: (settings_key, ticks, positions, with_traces)."""
+    key, ticks, positions, with_traces = args
+    return worker_for(key, ticks, with_traces)(positions)
+
+
+def explore_shared(args) -> list[StartResult]:
+    """Top-level entry of a sweep with summaries: (settings_key, ticks, starts, sweep id, summaries of smaller D*)."""
+    key, ticks, starts, sweep, summaries = args
+    w = worker_for(key, ticks, False)
+    w.learn(sweep, summaries)
+    return [w(p, summarise=True) for p in starts]
 
 
 def run_sweep(n: int, ticks: int, settings: ExploreSettings, mapper=map, with_traces: bool = True,
-              progress=None, starts=None) -> SweepResult:
-    """Explore every start (or ``starts``); ``progress(done, total, result)`` is called after each."""
+              progress=None, starts=None, shared: bool = False) -> SweepResult:
+    """Explore every start (or ``starts``); ``progress(done, total, result)`` is called after each.
+
+    ``shared``: explore the starts in increasing D* and let each use the summaries of the starts
+    explored before it (``explorer``'s "summaries of explored starts").  The same verdicts where
+    the explorations are complete, far fewer states; no traces.  Circle sweeps on the compiled
+    kernel only; otherwise it is ignored (``SweepResult.shared`` says which).
+    """
     starts = starts_for(settings.domain, n, ticks) if starts is None else starts
     key = settings_key(settings)
     result = SweepResult(key, ticks, n)
+    result.shared = shared and explorer.summaries_supported(settings)
+    tasks = _shared_tasks(key, ticks, starts) if result.shared else [[(key, ticks, p, with_traces) for p in starts]]
+    summaries: list = []  # of the layers done, in a fixed order: workers learn only what is new
+    sweep = f"{os.getpid()}-{time.time_ns()}"
     try:
-        for k, r in enumerate(mapper(explore_one, [(key, ticks, p, with_traces) for p in starts])):
-            result.starts.append(r)
-            if progress is not None:
-                progress(k + 1, len(starts), r)
+        for layer in tasks:
+            if result.shared:
+                frozen = tuple(summaries)
+                found = (r for rs in mapper(explore_shared, [(key, ticks, ch, sweep, frozen) for ch in layer]) for r in rs)
+            else:
+                found = mapper(explore_one, layer)
+            got = []
+            for r in found:
+                got.append(r)
+                result.starts.append(r)
+                if progress is not None:
+                    progress(len(result.starts), len(starts), r)
+            summaries += [r.summary for r in sorted(got, key=lambda r: r.positions) if r.summary is not None]
     except KeyboardInterrupt:
         result.interrupted = True
     result.starts.sort(key=lambda s: s.positions)
     return result
+
+
+SHARED_CHUNKS = 8  # tasks per D* layer of a shared sweep (each carries the summaries so far)
+
+
+def _shared_tasks(key, ticks, starts) -> list[list[list]]:
+    """The starts by D* layer, each layer in SHARED_CHUNKS interleaved chunks."""
+    layers: dict[int, list] = {}
+    for p in starts:
+        layers.setdefault(d_star(Ring(ticks, p)), []).append(p)
+    return [[ps[i::SHARED_CHUNKS] for i in range(min(SHARED_CHUNKS, len(ps)))] for _, ps in sorted(layers.items())]

@@ -1,0 +1,119 @@
+"""Sweeps with summaries of explored starts (``run_sweep(shared=True)``): the same verdicts as plain
+sweeps, from far fewer states."""
+
+import pytest
+
+import scheduler_explorer.explorer as ex
+from model.algorithms.registry import get_algorithm
+from model.costs import d_star
+from model.geometry import Ring
+from scheduler_explorer.explorer import ExploreSettings, explore_with, register_summary
+from scheduler_explorer.oracle import CachedOracle, DomainSpec
+from scheduler_explorer.parallel import make_mapper
+from scheduler_explorer.semantics import Semantics
+from scheduler_explorer.sweep import run_sweep, starts_for
+
+pytestmark = pytest.mark.skipif(ex._nb is None, reason="summaries need the compiled kernel (numba)")
+
+
+def _both(alg, n, m, jobs=1, backend="process"):
+    settings = ExploreSettings(get_algorithm(alg))
+    with make_mapper(jobs, backend) as mp:
+        shared = run_sweep(n, m, settings, mapper=mp.map, with_traces=False, shared=True)
+    plain = run_sweep(n, m, settings, with_traces=False)
+    return shared, plain
+
+
+# (algorithm, n, m, jobs)
+CASES = [("paper", 4, 24, 1), ("paper", 5, 20, 2), ("paper", 6, 18, 2), ("bug-no-free-path", 4, 20, 2),
+         ("bug-no-free-path", 5, 20, 1), ("bug-longer-arc", 4, 24, 1), ("bug-orientation-tie", 5, 20, 1)]
+
+
+SLOW_CASES = [("paper", 6, 24, 2), ("bug-orientation-tie", 6, 18, 2)]
+
+
+@pytest.mark.parametrize("case", CASES + [pytest.param(c, marks=pytest.mark.slow) for c in SLOW_CASES],
+                         ids=lambda c: "-".join(map(str, c)))
+def test_shared_sweeps_give_the_plain_verdicts(case):
+    shared, plain = _both(*case)
+    assert shared.shared and not plain.shared
+    assert [s.positions for s in shared.starts] == [s.positions for s in plain.starts]
+    # the state bound: 3 starts of 6 @ 24 have more than 2,000,000 states, with or without summaries
+    unknown = 3 if case == ("paper", 6, 24, 2) else 0
+    assert [s.positions for s in shared.starts if not s.complete] == [s.positions for s in plain.starts if not s.complete]
+    assert sum(not s.complete for s in plain.starts) == unknown
+    assert [s.verdicts for s in shared.starts] == [s.verdicts for s in plain.starts]
+    assert all(s.traces == () and s.summary is not None for s in shared.starts)
+    assert shared.total_states <= plain.total_states
+
+
+def test_pinned_shared_state_counts():
+    # plain: 199,295 and 32,009 states
+    assert run_sweep(4, 24, ExploreSettings(get_algorithm("paper")), with_traces=False, shared=True).total_states == 107698
+    assert run_sweep(5, 20, ExploreSettings(get_algorithm("paper")), with_traces=False, shared=True).total_states == 18097
+
+
+def test_dask_shared_sweep_is_identical():
+    pytest.importorskip("distributed")
+    dask, _ = _both("bug-no-free-path", 4, 20, 2, "dask")
+    local, _ = _both("bug-no-free-path", 4, 20, 1)
+    assert dask.starts == local.starts
+
+
+def _summarised(alg, n, m):
+    """Explorations in increasing D*, each with the summaries of those before it."""
+    spec = DomainSpec("circle", m)
+    sem, settings, oracle = Semantics(spec), ExploreSettings(get_algorithm(alg)), CachedOracle(get_algorithm(alg), spec)
+    out = {}
+    for p in sorted(starts_for("circle", n, m), key=lambda p: (d_star(Ring(m, p)), p)):
+        e = out[p] = explore_with(p, settings, sem, oracle, summarise=True)
+        register_summary(oracle, e.summary)
+    return out
+
+
+def test_violations_through_summaries_are_covered():
+    # bug-no-free-path at 4 @ 20 (in CASES) reaches every kind of violation through a summarised start
+    via = set()
+    for e in _summarised("bug-no-free-path", 4, 20).values():
+        via |= {p for p, v in e.violations.items() if v.detail.get("summary")}
+        assert e.leaves or not any(v.detail.get("summary") for v in e.violations.values())
+    # reaches_optimum is never violated by the registered algorithms: see the next test
+    assert via == {"collision_free", "min_sum", "target_invariance", "terminates"}
+
+
+def test_a_summarised_polygon_is_checked_against_the_start():
+    start, m = (0, 1, 3, 6), 16  # D* = 8; the polygon through 2 costs 10, the others 8
+    acc = [0] * 5
+    acc[ex._A_LEAVES] = 1
+    for offset, bad in ((2, True), (1, False)):
+        acc[ex._A_PLEAF] = sum(1 << (offset + 4 * k) for k in range(4))
+        violations, counts = {}, {p: 0 for p in ex.PROPERTY_NAMES}
+        assert ex._apply_leaves(acc, start, m, d_star(Ring(m, start)), None, counts, violations, True)
+        assert ("reaches_optimum" in violations) == bad and counts["reaches_optimum"] == int(bad)
+    acc[ex._A_PLEAF] = sum(1 << (2 + 4 * k) for k in range(4))
+    ex._apply_leaves(acc, start, m, 8, None, counts, violations, True)
+    assert violations["reaches_optimum"].detail["polygon"] == [2, 6, 10, 14] and violations["reaches_optimum"].detail["summary"]
+
+
+def test_an_incomplete_summary_leaves_the_verdicts_unknown():
+    acc = [0] * 5
+    acc[ex._A_FLEAF], acc[ex._A_LEAVES] = ex._F_INCOMPLETE | ex._F_MIN, 1
+    violations, counts = {}, {p: 0 for p in ex.PROPERTY_NAMES}
+    assert not ex._apply_leaves(acc, (0, 1, 2, 3), 16, 6, None, counts, violations, True)
+    assert set(violations) == {"min_sum"}
+
+
+def test_summaries_are_ignored_where_they_are_not_supported():
+    seg = run_sweep(3, 6, ExploreSettings(get_algorithm("paper"), "segment"), with_traces=False, shared=True)
+    assert not seg.shared and seg.starts == run_sweep(3, 6, ExploreSettings(get_algorithm("paper"), "segment"),
+                                                      with_traces=False).starts
+
+
+def test_a_shared_sweep_does_not_use_an_earlier_sweeps_summaries():
+    settings = ExploreSettings(get_algorithm("paper"))
+    half = starts_for("circle", 4, 24)[1::2]
+    first = run_sweep(4, 24, settings, with_traces=False, shared=True, starts=half)
+    full = run_sweep(4, 24, settings, with_traces=False, shared=True)  # the same worker: all the summaries
+    again = run_sweep(4, 24, settings, with_traces=False, shared=True, starts=half)
+    assert again.starts == first.starts
+    assert sum(s.states for s in full.starts if s.positions in set(half)) < first.total_states
