@@ -7,8 +7,9 @@ For each sweep it prints starts, reduced states, transitions, wall time,
 states per second and peak memory, and the speed-up of fast mode over the
 deliberately naive mode (no decision cache, canonical form by all 2m
 isometries, one process) measured in the same invocation.  On the big
-sweeps naive mode runs on a fixed sample of starts (every k-th) and its rate
-is compared per state.
+sweeps naive mode runs on a fixed sample of starts (every k-th of those with
+at most NAIVE_MAX_START states: one giant start would take it hours) and its
+rate is compared per state.
 
 Every run is a fresh child process, so "peak MiB" is that run's own: the
 largest resident set of the run's process or of any of its worker processes
@@ -53,6 +54,7 @@ from scheduler_explorer.sweep import run_sweep, starts_for  # noqa: E402
 # 6 @ 36 last: it takes longest
 SWEEPS = ((5, 20), (5, 30), (6, 24), (7, 28), (6, 36))
 NAIVE_SAMPLE_STATES = 10_000  # naive mode stops sampling once it has seen about this many states
+NAIVE_MAX_START = 100_000  # and samples only starts with at most this many states
 SPIN_MAX_STATES = 5_000  # larger exported tables exhaust the memory of spin's parser
 PLAIN_STRIDE = {(6, 36): 100}  # plain fast mode on every k-th start only: about 2.4e9 states in all
 SHARED_JOBS = {(6, 36): (2,)}  # summaries rows with these job counts only (one is about 20 minutes)
@@ -158,13 +160,15 @@ def main(argv=None) -> int:
             # Naive mode on every k-th start: the largest k whose sample has NAIVE_SAMPLE_STATES
             # states by the fast run's counts (the same as naive mode's).
             sizes = rows[0][1][5]
-            base = all_starts if plain is None else plain
+            # not the giant starts: naive mode would take hours on one of 6 @ 36's 2,000,000-state starts
+            base = [p for p in (all_starts if plain is None else plain) if sizes[p] <= NAIVE_MAX_START]
             k = next(k for k in range(len(base), 0, -1)
                      if k == 1 or sum(sizes[p] for p in base[::k]) >= NAIVE_SAMPLE_STATES)
             sample = base[::k]
             ns, states, trans, secs, peak, _, _ = timed(n, m, naive, 1, sample)
             naive_rate = states / secs
-            label = "naive" + ("" if k * stride == 1 else f" (every {_ordinal(k * stride)} start: {len(sample)} starts)")
+            label = "naive" + ("" if len(sample) == len(all_starts) else f" ({len(sample)} starts: every {_ordinal(k)} of the {len(base)} "
+                                                                      f"with at most {NAIVE_MAX_START:,} states)")
             print(f"| {n} @ {m} | {ns} | {states} | {trans} | {label} | {secs:.1f} | {naive_rate:,.0f} | {peak:.0f} | 1.0 |")
         for label, (ns, states, trans, secs, peak, _, unknown) in rows:
             label += _bound_note(unknown)

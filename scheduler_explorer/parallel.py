@@ -109,12 +109,7 @@ def _worker(key: dict, ticks: int, with_traces: bool):
     """This process's sweep worker for (key, ticks, with_traces), as ``sweep.explore_one`` keeps it."""
     from scheduler_explorer import sweep
 
-    wk = (repr(sorted(key.items())), ticks, with_traces)
-    w = sweep._WORKERS.get(wk)
-    if w is None:
-        sweep._WORKERS.clear()
-        w = sweep._WORKERS[wk] = sweep._Worker(key, ticks, with_traces)
-    return w
+    return sweep.worker_for(key, ticks, with_traces)
 
 
 def _class_facts_chunk(args):

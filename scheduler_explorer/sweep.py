@@ -189,7 +189,7 @@ def run_sweep(n: int, ticks: int, settings: ExploreSettings, mapper=map, with_tr
     key = settings_key(settings)
     result = SweepResult(key, ticks, n)
     result.shared = shared and explorer.summaries_supported(settings)
-    tasks = _shared_tasks(key, ticks, starts) if result.shared else [[(key, ticks, p, with_traces) for p in starts]]
+    tasks = _shared_tasks(ticks, starts) if result.shared else [[(key, ticks, p, with_traces) for p in starts]]
     summaries: list = []  # of the layers done, in a fixed order: workers learn only what is new
     sweep = f"{os.getpid()}-{time.time_ns()}"
     try:
@@ -215,7 +215,7 @@ def run_sweep(n: int, ticks: int, settings: ExploreSettings, mapper=map, with_tr
 SHARED_CHUNKS = 8  # tasks per D* layer of a shared sweep (each carries the summaries so far)
 
 
-def _shared_tasks(key, ticks, starts) -> list[list[list]]:
+def _shared_tasks(ticks, starts) -> list[list[list]]:
     """The starts by D* layer, each layer in SHARED_CHUNKS interleaved chunks."""
     layers: dict[int, list] = {}
     for p in starts:
