@@ -1666,7 +1666,7 @@ def _explore_async_compiled(start, settings, sem, oracle, polys, group, canon, d
 # polygon and D*).  Starts are explored in increasing D*, and only a start of
 # smaller D* than the current one is used, so every summary used is final; the
 # verdicts are the same as without summaries whenever both explorations are
-# complete (tests/test_parallel.py), but states, counts and first violations
+# complete (tests/test_summaries.py), but states, counts and first violations
 # are not, so a sweep with summaries keeps no traces.
 _F_COLL, _F_MIN, _F_TERM, _F_INCOMPLETE = 1, 2, 4, 8
 _FLAG_PROPS = ((_F_COLL, "collision_free"), (_F_MIN, "min_sum"), (_F_TERM, "terminates"))
