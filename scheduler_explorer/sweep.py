@@ -126,10 +126,8 @@ class _Worker:
 
     def _explore(self, positions, summarise=False):
         if summarise:
-            e = explore_start(self.ticks, positions, self.settings, oracle=self.oracle, summarise=True)
-            if e.summary is not None:
-                explorer.register_summary(self.oracle, e.summary)
-            return e
+            # its own summary comes back with the next layer's task (``learn``): within a layer it is of no use
+            return explore_start(self.ticks, positions, self.settings, oracle=self.oracle, summarise=True)
         if self.python_left > 0:
             limit = self.python_left
             e = explore_start(self.ticks, positions, self.settings, oracle=self.oracle, loop="python", limit=limit)
