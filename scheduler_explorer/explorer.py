@@ -1712,10 +1712,13 @@ def _apply_leaves(acc, start, m, d_start, allowed, counts, violations, complete)
     n = len(start)
     for o in range(m // n):
         pos = tuple(t for t in goal if t % (m // n) == o)
-        if len(pos) == n and matching_cost(start, pos, m) != d_start:
+        if len(pos) < n:
+            continue
+        cost = matching_cost(start, pos, m)
+        if cost != d_start:
             counts["reaches_optimum"] += 1
             violations.setdefault("reaches_optimum", Violation("reaches_optimum", 0, None, {
-                "text": via + f"stop on the polygon {list(pos)}, which costs {matching_cost(start, pos, m)} from the start, "
+                "text": via + f"stop on the polygon {list(pos)}, which costs {cost} from the start, "
                         f"more than D* = {d_start}", "polygon": list(pos), "summary": True}))
     return complete and not flags & _F_INCOMPLETE
 
