@@ -49,6 +49,7 @@ from model.algorithms.registry import get_algorithm  # noqa: E402
 from model.errors import InputError  # noqa: E402
 from scheduler_explorer.explorer import ExploreSettings  # noqa: E402
 from scheduler_explorer.parallel import make_mapper  # noqa: E402
+from scheduler_explorer.properties import PROPERTY_NAMES  # noqa: E402
 from scheduler_explorer.sweep import run_sweep, starts_for  # noqa: E402
 
 # 6 @ 36 last: it takes longest
@@ -72,14 +73,16 @@ def _child(conn, n, m, settings, jobs, starts, shared):
         r = run_sweep(n, m, settings, mapper=mp.map, with_traces=False, starts=starts, shared=shared)
     secs = time.perf_counter() - t
     sizes = {s.positions: s.states for s in r.starts}
-    unknown = sum(1 for s in r.starts if not s.complete)
+    unknown = {q: sum(1 for s in r.starts if s.verdict(q) == "unknown") for q in PROPERTY_NAMES}
+    unknown["starts"] = sum(1 for s in r.starts if not s.complete)
     conn.send((len(r.starts), r.total_states, r.total_transitions, secs, _peak_mib(), sizes, unknown))
     conn.close()
 
 
 def timed(n, m, settings, jobs, starts=None, shared=False):
-    """(starts, states, transitions, wall seconds, peak MiB, {start: states}, starts left incomplete by the
-    state bound) of one sweep, in a fresh process."""
+    """(starts, states, transitions, wall seconds, peak MiB, {start: states}, {"starts": starts left
+    incomplete by the state bound, property: starts whose verdict on it is unknown}) of one sweep,
+    in a fresh process."""
     ctx = multiprocessing.get_context("fork")
     here, there = ctx.Pipe(duplex=False)
     proc = ctx.Process(target=_child, args=(there, n, m, settings, jobs, starts, shared))
@@ -120,8 +123,15 @@ def spin_row(n, m, alg, starts) -> str | None:
             f"{states / max(search, 1e-9):,.0f} | - | - |")
 
 
-def _bound_note(unknown: int) -> str:
-    return f"; {unknown} starts stopped at the state bound, verdicts unknown" if unknown else ""
+def _bound_note(unknown: dict) -> str:
+    """Which verdicts the starts stopped at the state bound leave unknown: a violation found before
+    the bound still decides its property."""
+    if not unknown["starts"]:
+        return ""
+    open_ = [f"{q} {unknown[q]}" for q in PROPERTY_NAMES if unknown[q]]
+    decided = [q for q in PROPERTY_NAMES if not unknown[q]]
+    return (f"; {unknown['starts']} starts stopped at the state bound, starts with the verdict unknown: "
+            + ", ".join(open_) + (f"; {', '.join(decided)} decided for every start" if decided else ""))
 
 
 def _ordinal(k: int) -> str:
@@ -160,7 +170,7 @@ def main(argv=None) -> int:
             # Naive mode on every k-th start: the largest k whose sample has NAIVE_SAMPLE_STATES
             # states by the fast run's counts (the same as naive mode's).
             sizes = rows[0][1][5]
-            # not the giant starts: naive mode would take hours on one of 6 @ 36's 2,000,000-state starts
+            # not the giant starts: naive mode would take hours on one of 6 @ 36's starts that stop at the state bound
             base = [p for p in (all_starts if plain is None else plain) if sizes[p] <= NAIVE_MAX_START]
             k = next(k for k in range(len(base), 0, -1)
                      if k == 1 or sum(sizes[p] for p in base[::k]) >= NAIVE_SAMPLE_STATES)

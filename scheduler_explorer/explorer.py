@@ -47,6 +47,11 @@ HOLDS, VIOLATED, UNKNOWN = "holds", "violated", "unknown"
 COMPACT = True
 KERNEL = os.environ.get("MINSUM_KERNEL", "auto")
 
+# The state bound per start.  The largest starts of 6 @ 24 (the default ticks for n = 6) have up to
+# 3,357,973 reduced states, and at this bound they are decided (about 1.1 GiB resident each); the
+# heavy starts of 6 @ 36 still stop at it (more than 25,000,000 states, bench/bench.py).
+DEFAULT_MAX_STATES = 4_000_000
+
 
 def kernel() -> str:
     """The compact loop in use: "numba" or "python"."""
@@ -76,7 +81,7 @@ class ExploreSettings:
     delta: int = 1
     reduction: str = "fast"  # "fast" | "naive" | "none"
     cache: bool = True
-    max_states: int = 2_000_000
+    max_states: int = DEFAULT_MAX_STATES
 
 
 @dataclass

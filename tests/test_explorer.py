@@ -181,6 +181,15 @@ def test_sweep_n5_m20_pinned():
     assert r.counts() == {"collision_free": 0, "min_sum": 0, "target_invariance": 0, "terminates": 0, "reaches_optimum": 0}
 
 
+@pytest.mark.slow
+def test_largest_start_of_6_at_24_is_decided_within_the_default_bound():
+    # 6 @ 24 is verify check --n 6's circle; with a 2,000,000 bound this start (and two others) stayed unknown
+    e = explore_start(24, (0, 1, 2, 4, 5, 7), ExploreSettings(PAPER))
+    assert e.complete and (e.n_states, e.n_transitions) == (3357973, 21031792)
+    assert e.verdicts() == {"collision_free": "holds", "min_sum": "violated", "target_invariance": "violated",
+                            "terminates": "violated", "reaches_optimum": "holds"}
+
+
 def test_explore_cli(tmp_path):
     out = io.StringIO()
     rc = main(["explore", "--ticks", "16", "0,1,3,5", "--out", str(tmp_path), "--json",

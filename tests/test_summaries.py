@@ -38,10 +38,8 @@ def test_shared_sweeps_give_the_plain_verdicts(case):
     shared, plain = _both(*case)
     assert shared.shared and not plain.shared
     assert [s.positions for s in shared.starts] == [s.positions for s in plain.starts]
-    # the state bound: 3 starts of 6 @ 24 have more than 2,000,000 states, with or without summaries
-    unknown = 3 if case == ("paper", 6, 24, 2) else 0
-    assert [s.positions for s in shared.starts if not s.complete] == [s.positions for s in plain.starts if not s.complete]
-    assert sum(not s.complete for s in plain.starts) == unknown
+    # every start decided: 6 @ 24's largest has 3,357,973 states, within the default bound
+    assert all(s.complete for s in shared.starts) and all(s.complete for s in plain.starts)
     assert [s.verdicts for s in shared.starts] == [s.verdicts for s in plain.starts]
     assert all(s.traces == () and s.summary is not None for s in shared.starts)
     assert shared.total_states <= plain.total_states

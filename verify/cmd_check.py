@@ -8,6 +8,7 @@ import json
 import time
 
 from model.errors import InputError
+from scheduler_explorer.explorer import DEFAULT_MAX_STATES
 from verify.args import positive_int
 from verify.check import default_segment_length, default_ticks, run_check
 from verify.common import add_semantics_arguments, load_json, settings_from_args
@@ -34,7 +35,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--jobs", type=positive_int, default=1, help="worker processes for the exploration (default 1)")
     p.add_argument("--backend", choices=("process", "dask"), default="process", help="how --jobs workers run (default process)")
     p.add_argument("--scheduler-address", help="address of a running Dask scheduler (with --backend dask)")
-    p.add_argument("--max-states", type=positive_int, default=2_000_000, help="state bound per start; hitting it makes verdicts unknown")
+    p.add_argument("--max-states", type=positive_int, default=DEFAULT_MAX_STATES, help="state bound per start (default %(default)s); hitting it makes verdicts unknown")
     p.add_argument("--json", action="store_true", help="print report.json's claims to stdout instead of the ledger")
     p.add_argument("--expect", metavar="FILE", help="JSON (or TOML) mapping claim id -> expected verdict; exit 0 exactly when all match")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")

@@ -17,6 +17,7 @@ import argparse
 import os
 
 from model.geometry import Segment
+from scheduler_explorer.explorer import DEFAULT_MAX_STATES
 from scheduler_explorer.promela import DEADLOCK, build_model, default_command
 from scheduler_explorer.spin import SpinError, crosscheck, require_tools
 from verify.args import add_start_arguments, positive_int, start_from_args
@@ -34,7 +35,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
         epilog="example: verify crosscheck --ticks 16 0,1,3,5")
     add_start_arguments(p)
     add_semantics_arguments(p)
-    p.add_argument("--max-states", type=positive_int, default=2_000_000, help="bound on the explorer's states")
+    p.add_argument("--max-states", type=positive_int, default=DEFAULT_MAX_STATES, help="bound on the explorer's states (default %(default)s)")
     p.add_argument("--keep", metavar="DIR", help="keep model.pml, pan.c and pan in DIR")
     p.add_argument("--out", metavar="DIR", help="write SPIN's counterexamples as trace JSON files into DIR")
     p.add_argument("--no-trails", action="store_true", help="do not translate and replay SPIN's trails")

@@ -6,7 +6,7 @@ import argparse
 import os
 
 from model.geometry import Segment
-from scheduler_explorer.explorer import explore_start
+from scheduler_explorer.explorer import DEFAULT_MAX_STATES, explore_start
 from scheduler_explorer.properties import PROPERTIES
 from verify.args import add_start_arguments, positive_int, start_from_args
 from verify.common import add_semantics_arguments, settings_from_args, trace_filename, write_json
@@ -22,7 +22,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
     add_start_arguments(p)
     add_semantics_arguments(p)
     p.add_argument("--no-reduction", action="store_true", help="store every concrete state (no symmetry reduction)")
-    p.add_argument("--max-states", type=positive_int, default=2_000_000, help="bound on stored states; hitting it makes verdicts unknown")
+    p.add_argument("--max-states", type=positive_int, default=DEFAULT_MAX_STATES, help="bound on stored states (default %(default)s); hitting it makes verdicts unknown")
     p.add_argument("--out", default="verify-traces", help="directory for counterexample traces (default ./verify-traces)")
     p.add_argument("--graph", metavar="FILE.graphml", help="write the state graph as GraphML")
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")

@@ -6,6 +6,7 @@ import argparse
 import os
 
 from model.geometry import Segment
+from scheduler_explorer.explorer import DEFAULT_MAX_STATES
 from scheduler_explorer.promela import build_model, default_command
 from verify.args import add_start_arguments, positive_int, start_from_args
 from verify.common import add_semantics_arguments, settings_from_args
@@ -24,8 +25,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
         epilog="example: verify export-promela --ticks 16 0,1,3,5 -o model.pml")
     add_start_arguments(p)
     add_semantics_arguments(p)
-    p.add_argument("--max-states", type=positive_int, default=2_000_000,
-                   help="bound on the explorer's states when tabling the reachable configurations")
+    p.add_argument("--max-states", type=positive_int, default=DEFAULT_MAX_STATES,
+                   help="bound on the explorer's states when tabling the reachable configurations (default %(default)s)")
     p.add_argument("-o", "--output", metavar="FILE.pml", help="where to write the model (default: standard output)")
     return p
 

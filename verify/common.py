@@ -8,7 +8,7 @@ import os
 from model.algorithms.options import parse_option_args
 from model.algorithms.registry import ALGORITHMS, get_algorithm
 from model.errors import InputError
-from scheduler_explorer.explorer import ExploreSettings
+from scheduler_explorer.explorer import DEFAULT_MAX_STATES, ExploreSettings
 from scheduler_explorer.semantics import SCHEDULERS
 from verify.args import positive_int
 
@@ -24,7 +24,7 @@ def add_semantics_arguments(p) -> None:
 def settings_from_args(args, domain: str, reduction: str = "fast") -> ExploreSettings:
     alg = get_algorithm(args.algorithm, parse_option_args(args.option))
     return ExploreSettings(alg, domain, args.scheduler, args.rigid, args.delta, reduction,
-                           cache=True, max_states=getattr(args, "max_states", 2_000_000))
+                           cache=True, max_states=getattr(args, "max_states", DEFAULT_MAX_STATES))
 
 
 def trace_filename(trace: dict) -> str:
