@@ -57,8 +57,8 @@ SWEEPS = ((5, 20), (5, 30), (6, 24), (7, 28), (6, 36))
 NAIVE_SAMPLE_STATES = 10_000  # naive mode stops sampling once it has seen about this many states
 NAIVE_MAX_START = 100_000  # and samples only starts with at most this many states
 SPIN_MAX_STATES = 5_000  # larger exported tables exhaust the memory of spin's parser
-PLAIN_STRIDE = {(6, 36): 100}  # plain fast mode on every k-th start only: at least 2.1e9 states in all
-SHARED_JOBS = {(6, 36): (2,)}  # summaries rows with these job counts only (one is about 20 minutes)
+PLAIN_STRIDE = {(6, 36): 100}  # plain fast mode on every k-th start only: at least 3.3e9 states in all
+SHARED_JOBS = {(6, 36): (2,)}  # summaries rows with these job counts only (one is about 40 minutes)
 
 
 def _peak_mib() -> float:

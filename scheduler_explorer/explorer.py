@@ -49,7 +49,7 @@ KERNEL = os.environ.get("MINSUM_KERNEL", "auto")
 
 # The state bound per start.  The largest starts of 6 @ 24 (the default ticks for n = 6) have up to
 # 3,357,973 reduced states, and at this bound they are decided (about 1.1 GiB resident each); the
-# heavy starts of 6 @ 36 still stop at it (more than 25,000,000 states, bench/bench.py).
+# heavy starts of 6 @ 36 still stop at it (one has more than 25,000,000: README, "Speed").
 DEFAULT_MAX_STATES = 4_000_000
 
 
