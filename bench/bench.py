@@ -129,9 +129,9 @@ def _bound_note(unknown: dict) -> str:
     if not unknown["starts"]:
         return ""
     open_ = [f"{q} {unknown[q]}" for q in PROPERTY_NAMES if unknown[q]]
-    decided = [q for q in PROPERTY_NAMES if not unknown[q]]
     if not open_:
         return f"; {unknown['starts']} starts stopped at the state bound, every verdict decided by violations found before it"
+    decided = [q for q in PROPERTY_NAMES if not unknown[q]]
     return (f"; {unknown['starts']} starts stopped at the state bound, starts with the verdict unknown: "
             + ", ".join(open_) + (f"; {', '.join(decided)} decided for every start" if decided else ""))
 

@@ -1730,20 +1730,18 @@ def _apply_leaves(acc, start, m, d_start, allowed, counts, violations, complete)
 
 def _summary(start, m, group, targets: int, goals: int, violations, complete) -> tuple[int, int, int, int]:
     """(canonical bit set, targets, goal positions, flags) of an explored start, in canonical coordinates."""
-    def image(mask, sign, shift):
-        out = 0
-        for t in _bits(mask):
-            out |= 1 << ((sign * t + shift) % m)
-        return out
+    def image(mask, g: Transform):
+        return sum(1 << x for x in {g.apply(t, m) for t in _bits(mask)})
 
     # the stored states are representatives under ``group``: the runs reach their images too
     for g in group:
-        targets |= image(targets, g.sign, g.shift)
-        goals |= image(goals, g.sign, g.shift)
+        targets |= image(targets, g)
+        goals |= image(goals, g)
     n = len(start)
     cm, sg, sh, _ = _k_canon_pos(_np.array(start, _np.int64), n, m, True, _np.empty(4 * n, _np.int64), _np.empty(n, _np.int64))
+    to_canon = Transform(int(sg), int(sh))
     flags = sum(bit for bit, prop in _FLAG_PROPS if prop in violations) | (0 if complete else _F_INCOMPLETE)
-    return int(cm), image(targets, sg, sh), image(goals, sg, sh), flags
+    return int(cm), image(targets, to_canon), image(goals, to_canon), flags
 
 
 def _find_fair_cycle(states, edges, self_loops, terminal, canon, sem, oracle, start, index):
