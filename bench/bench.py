@@ -59,6 +59,9 @@ NAIVE_MAX_START = 100_000  # and samples only starts with at most this many stat
 SPIN_MAX_STATES = 5_000  # larger exported tables exhaust the memory of spin's parser
 PLAIN_STRIDE = {(6, 36): 100}  # plain fast mode on every k-th start only: at least 3.3e9 states in all
 SHARED_JOBS = {(6, 36): (2,)}  # summaries rows with these job counts only (one is about 40 minutes)
+# Joint rows: summaries with this bound per start, then the starts it leaves open in one joint graph
+# (scheduler_explorer/joint.py) of at most this many states, each start at most this many new ones; two jobs.
+JOINT = {(6, 36): (250_000, 30_000_000, 3_000_000)}
 
 
 def _peak_mib() -> float:
@@ -67,25 +70,27 @@ def _peak_mib() -> float:
     return max(own, kids) / 1024.0
 
 
-def _child(conn, n, m, settings, jobs, starts, shared):
+def _child(conn, n, m, settings, jobs, starts, shared, joint=None):
     t = time.perf_counter()
     with make_mapper(jobs) as mp:
-        r = run_sweep(n, m, settings, mapper=mp.map, with_traces=False, starts=starts, shared=shared)
+        r = run_sweep(n, m, settings, mapper=mp.map, with_traces=False, starts=starts, shared=shared,
+                      joint=joint and joint[0], joint_root_budget=joint and joint[1])
     secs = time.perf_counter() - t
     sizes = {s.positions: s.states for s in r.starts}
     unknown = {q: sum(1 for s in r.starts if s.verdict(q) == "unknown") for q in PROPERTY_NAMES}
     unknown["starts"] = sum(1 for s in r.starts if not s.complete)
-    conn.send((len(r.starts), r.total_states, r.total_transitions, secs, _peak_mib(), sizes, unknown))
+    conn.send((len(r.starts), r.total_states, r.total_transitions, secs, _peak_mib(), sizes, unknown, r.joint))
     conn.close()
 
 
-def timed(n, m, settings, jobs, starts=None, shared=False):
+def timed(n, m, settings, jobs, starts=None, shared=False, joint=None):
     """(starts, states, transitions, wall seconds, peak MiB, {start: states}, {"starts": starts left
     incomplete by the state bound, property: starts whose verdict on it is unknown}) of one sweep,
-    in a fresh process."""
+    in a fresh process; with ``joint`` (``run_sweep``'s joint and joint_root_budget), the joint
+    graph's (starts, states, transitions, complete) too."""
     ctx = multiprocessing.get_context("fork")
     here, there = ctx.Pipe(duplex=False)
-    proc = ctx.Process(target=_child, args=(there, n, m, settings, jobs, starts, shared))
+    proc = ctx.Process(target=_child, args=(there, n, m, settings, jobs, starts, shared, joint))
     proc.start()
     there.close()
     try:
@@ -93,7 +98,7 @@ def timed(n, m, settings, jobs, starts=None, shared=False):
     except EOFError:
         raise SystemExit(f"the {n} @ {m} run died (exit code {proc.join() or proc.exitcode})") from None
     proc.join()
-    return out
+    return out if joint else out[:7]
 
 
 def spin_row(n, m, alg, starts) -> str | None:
@@ -146,6 +151,7 @@ def main(argv=None) -> int:
     p.add_argument("--jobs", type=int, action="append", help="job counts for fast mode (default 1 and 2)")
     p.add_argument("--no-naive", action="store_true")
     p.add_argument("--no-shared", action="store_true", help="leave out the rows with summaries")
+    p.add_argument("--no-joint", action="store_true", help="leave out the rows with a joint graph")
     p.add_argument("--spin", type=int, default=4, metavar="K", help="SPIN on the K largest starts per sweep (0: none)")
     args = p.parse_args(argv)
     try:
@@ -197,6 +203,15 @@ def main(argv=None) -> int:
                 print(f"| {n} @ {m} | {ns} | {states} | {trans} | fast + summaries, --jobs {j} (plain: "
                       f"{approx}{plain_states:,.0f} states{_bound_note(unknown)}) | {secs:.1f} | {states / secs:,.0f} | {peak:.0f} | {ratio} |",
                       flush=True)
+        if not args.no_joint and (n, m) in JOINT:
+            per_start, bound, budget = JOINT[(n, m)]
+            cut = ExploreSettings(alg, max_states=per_start)
+            ns, states, trans, secs, peak, _, unknown, jg = timed(n, m, cut, 2, shared=True, joint=(bound, budget))
+            jnote = (f"; then {jg[0]} starts open after it in one joint graph of {jg[1]:,} states, {jg[2]:,} transitions"
+                     f"{'' if jg[3] else ', stopped at its bound'}" if jg else "; no start left open")
+            print(f"| {n} @ {m} | {ns} | {states + (jg[1] if jg else 0)} | {trans + (jg[2] if jg else 0)} | fast + summaries "
+                  f"at {per_start:,} states per start + joint graph, --jobs 2{jnote}{_bound_note(unknown)} | {secs:.1f} | "
+                  f"- | {peak:.0f} | - |", flush=True)
         if args.spin > 0:
             sizes = rows[0][1][5]
             largest = sorted((p for p in sizes if sizes[p] <= SPIN_MAX_STATES), key=lambda p: (-sizes[p], p))

@@ -11,7 +11,7 @@ Conventions (every claim uses exactly these):
   only: ``p_0 = 0`` (every configuration has a rotated copy with a robot at 0;
   every notion here is rotation invariant).  Reflection normalisation is not
   used for configurations.  (Claims about assignments over all rotations use
-  ``assignment_start`` instead: polygon fixed at {s/n}, robots free, see
+  ``AssignmentStart`` instead: polygon fixed at {s/n}, robots free, see
   there.)  A move along a free path keeps the cyclic order, so a moved
   configuration is again a ``Config`` with the same robot indices (its
   ``ordered()`` is asserted or tested, never assumed).
@@ -81,6 +81,16 @@ def arc(d, lo, hi):
     for z in reversed(zs[:-1]):
         expr = z3.If(d <= z + HALF, piece(z), expr)
     return expr
+
+
+def past_nearest(d, lo, hi) -> z3.BoolRef:
+    """d lies strictly between an integer z and z + 1/2, for d known to lie in [lo, hi].
+
+    Where d is neither an integer nor a half-integer, this is the sign of the
+    slope of ``arc(d)``: d_arc grows with d exactly there.
+    """
+    lo, hi = Fraction(lo), Fraction(hi)
+    return z3.Or([z3.And(d > z, d < z + HALF) for z in range(floor(lo) - 1, ceil(hi) + 1) if z < hi and z + HALF > lo])
 
 
 def in_grid(d, lo, hi, step) -> z3.BoolRef:
@@ -442,29 +452,51 @@ def plan_misses(c: Config, v, vlo, vhi) -> z3.BoolRef:
                                           z3.And(cl["I2"], on_line)))
 
 
-def assignment_start(n: int, perm, name: str = "x"):
+class AssignmentStart:
     """Normalisation for claims about assignments over ALL rotations and bijections.
 
     Relabel cyclically so that robot 0 is one of the robots closest to its
     target, then rotate so that this target is 0 and the polygon is {s/n}:
     p_0 in [-1/2, 1/2), p_0 < ... < p_{n-1} < p_0 + 1, |p_0| <= every robot's
-    distance to its target.  The
-    bijection ``perm`` (perm[0] == 0) is a Python tuple: the caller enumerates
-    all (n-1)! of them.  Returns (config, constraints, cost, fixed) where
-    fixed[j] says robot j already sits on its vertex.
+    distance to its target.  The bijection is a Python tuple ``perm``
+    (perm[0] == 0): the caller enumerates all (n-1)! of them with ``case``,
+    over one configuration and one table of robot-vertex terms (built once:
+    building them per bijection was most of the time at n = 8).
     """
-    xs = [z3.Real(f"{name}{i}") for i in range(n)]
-    c = Config(xs, -HALF, Fraction(3, 2))
-    cons = [xs[0] >= -HALF, xs[0] < HALF] + [xs[i] < xs[i + 1] for i in range(n - 1)] + [xs[n - 1] < xs[0] + 1]
-    cost, fixed = [], []
-    for j, s in enumerate(perm):
-        d = Fraction(s, n) - xs[j]
-        lo, hi = (-HALF, HALF) if j == 0 else (Fraction(s, n) - Fraction(3, 2), Fraction(s, n) + HALF)
-        cost.append(arc(d, lo, hi))
-        fixed.append(in_grid(d, lo, hi, 1))
-    # Robot 0 is (WLOG, by the choice of labels) one that is closest to its target.
-    cons += [cost[0] <= k for k in cost[1:]]
-    return c, cons, z3.Sum(cost), fixed
+
+    def __init__(self, n: int, name: str = "x"):
+        self.n = n
+        xs = [z3.Real(f"{name}{i}") for i in range(n)]
+        self.config = Config(xs, -HALF, Fraction(3, 2))
+        self.constraints = ([xs[0] >= -HALF, xs[0] < HALF] + [xs[i] < xs[i + 1] for i in range(n - 1)]
+                            + [xs[n - 1] < xs[0] + 1])
+        self._terms: dict = {}
+
+    def _term(self, j, s):
+        """(d_arc, on its vertex, antipodal to it, d_arc grows as the polygon turns) for robot j -> vertex s."""
+        if (j, s) not in self._terms:
+            n = self.n
+            d = Fraction(s, n) - self.config.p[j]
+            lo, hi = (-HALF, HALF) if j == 0 else (Fraction(s, n) - Fraction(3, 2), Fraction(s, n) + HALF)
+            self._terms[j, s] = (arc(d, lo, hi), in_grid(d, lo, hi, 1), in_grid(d - HALF, lo - HALF, hi - HALF, 1),
+                                 past_nearest(d, lo, hi))
+        return self._terms[j, s]
+
+    def case(self, perm):
+        """(constraints, cost, fixed, flat) of the bijection ``perm``.
+
+        fixed[j] says robot j already sits on its vertex; flat says that, with
+        no robot on its vertex, the cost is stationary as the polygon turns: no
+        robot is antipodal to its vertex (a concave kink of its d_arc) and as
+        many robots' distances grow as shrink (each d_arc has slope +-1).
+        """
+        n = self.n
+        cost, fixed, antipodal, rising = zip(*(self._term(j, s) for j, s in enumerate(perm)))
+        # Robot 0 is (WLOG, by the choice of labels) one that is closest to its target.
+        cons = self.constraints + [cost[0] <= k for k in cost[1:]]
+        flat = z3.And([z3.Not(a) for a in antipodal] + [z3.PbEq([(r, 1) for r in rising], n // 2)]) if n % 2 == 0 \
+            else z3.BoolVal(False)
+        return cons, z3.Sum(cost), list(fixed), flat
 
 
 def start(n: int, name: str = "x") -> tuple[Config, list]:

@@ -20,6 +20,9 @@ from proofs.verdict import Z3, ClaimResult
 # failing that pinned one at a time to a nearby grid point.
 GRIDS = (1, 2, 3, 4, 6, 12, 24)
 NICE_TICKS = 4
+# Seconds at most for that search: at n = 8 it used all of 30 s on several refuted claims without reaching
+# NICE_TICKS, which put them near the 60 s of a claim.
+NICE_SECONDS = 10.0
 
 
 def _real_vars(model: z3.ModelRef):
@@ -160,7 +163,7 @@ def _solve(claim_id: str, n: int, q, t0: float, timeout: float, smt2_dir: str | 
         if res != z3.sat:
             return _result(claim_id, n, Verdict.UNKNOWN, time.perf_counter() - t0, None,
                            f"solver: {solver.reason_unknown()} (case {idx + 1} of {len(q.cases)})", stats)
-        budget = max(0.0, min(30.0, timeout - (time.perf_counter() - t0) - 5))
+        budget = max(0.0, min(NICE_SECONDS, timeout - (time.perf_counter() - t0) - 5))
         values = q.extract(idx, _nicer_model(solver, solver.model(), n, budget))
         witness, failure, description = q.recheck(n, values)
         secs = time.perf_counter() - t0
@@ -216,11 +219,11 @@ def run_joint(joint_id: str, n: int, timeout: float = 60, smt2_dir: str | None =
 
 
 def _member(cid: str, q, idx: int, model, n: int, timeout: float, smt2_dir) -> ClaimResult:
-    if model is not None and z3.is_true(model.eval(z3.And(q.cases[idx]), model_completion=True)):
+    if model is not None and idx < len(q.cases) and z3.is_true(model.eval(z3.And(q.cases[idx]), model_completion=True)):
         t0 = time.perf_counter()
         solver = _solver(q)
         solver.add(q.cases[idx])
-        values = q.extract(idx, _nicer_model(solver, model, n, min(30.0, max(0.0, timeout - 5))))
+        values = q.extract(idx, _nicer_model(solver, model, n, min(NICE_SECONDS, max(0.0, timeout - 5))))
         witness, failure, description = q.recheck(n, values)
         if failure is None:
             return _result(cid, n, Verdict.REFUTED, time.perf_counter() - t0, witness, description,

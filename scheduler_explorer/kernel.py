@@ -38,6 +38,8 @@ P_COLL, P_MIN, P_TI, P_TERM = 0, 1, 2, 3
 # acc: targets committed here, and what the summarised starts reached add ("summaries of explored starts")
 A_TLOCAL, A_TLEAF, A_PLEAF, A_FLEAF, A_LEAVES = range(5)
 NEED_MAX = 512
+T_COLL, T_DEAD = 1, 2  # term: a collision state; a deadlock (marked in full mode only)
+E_MIN = 1 << 30  # in an edge's actor field: the move breaks min_sum
 
 @_njit
 def k_mask_positions(mask, n, pos):
@@ -245,6 +247,37 @@ def k_sort_row(row, n):
         row[b + 1] = v
 
 @_njit
+def k_image(row, n, m, circle, F, sg, sh, img):
+    """The codes of ``row`` under x -> sg * x + sh, sorted, into ``img``."""
+    SX, ST, SD, TM = F[0], F[1], F[2], F[3]
+    for q in range(n):
+        c = row[q]
+        x = c >> SX
+        tg1 = (c >> ST) & TM
+        d1 = (c >> SD) & 3
+        mv = c & ((1 << SD) - 1)
+        x2 = sg * x + sh
+        if circle:
+            x2 %= m
+        t2 = 0
+        if tg1:
+            t2 = sg * (tg1 - 1) + sh
+            if circle:
+                t2 %= m
+            t2 += 1
+        img[q] = (x2 << SX) | (t2 << ST) | (((d1 - 1) * sg + 1) << SD) | mv
+    k_sort_row(img, n)
+
+@_njit
+def k_keep_smaller(img, best, n):
+    for q in range(n):
+        if img[q] != best[q]:
+            if img[q] < best[q]:
+                for r in range(n):
+                    best[r] = img[r]
+            break
+
+@_njit
 def k_canon_state(row, n, m, circle, F, garr, img, best):
     """Replace ``row`` (sorted) by its smallest image under the group (FastCanonicalizer.canon).
 
@@ -254,37 +287,56 @@ def k_canon_state(row, n, m, circle, F, garr, img, best):
     ng = garr.shape[0]
     if ng == 0:
         return
-    SX, ST, SD, TM = F[0], F[1], F[2], F[3]
     for q in range(n):
         best[q] = row[q]
     for g in range(ng):
-        sg = garr[g, 0]
-        sh = garr[g, 1]
-        for q in range(n):
-            c = row[q]
-            x = c >> SX
-            tg1 = (c >> ST) & TM
-            d1 = (c >> SD) & 3
-            mv = c & ((1 << SD) - 1)
-            x2 = sg * x + sh
-            if circle:
-                x2 %= m
-            t2 = 0
-            if tg1:
-                t2 = sg * (tg1 - 1) + sh
-                if circle:
-                    t2 %= m
-                t2 += 1
-            img[q] = (x2 << SX) | (t2 << ST) | (((d1 - 1) * sg + 1) << SD) | mv
-        k_sort_row(img, n)
+        k_image(row, n, m, circle, F, garr[g, 0], garr[g, 1], img)
+        k_keep_smaller(img, best, n)
+    for q in range(n):
+        row[q] = best[q]
+
+@_njit
+def k_canon_full(row, n, m, F, pos, gr, canon, img, best):
+    """Replace ``row`` (sorted, the circle) by a representative of its class under all 2m isometries;
+    returns the isometry applied, as sign < 0 and m + shift, else shift.
+
+    Only the isometries that map the positions onto their canonical form (``k_canon_pos``: the
+    first of them, and the others of the configuration's own symmetry, whose gap sequences tie
+    with it) can give the smallest image, so the representative is the smallest image under those.
+    """
+    SX = F[0]
+    for q in range(n):
+        pos[q] = row[q] >> SX
+    cm, sg0, sh0, an0 = k_canon_pos(pos, n, m, True, gr, canon)
+    n2 = 2 * n
+    boff = an0 if sg0 == 1 else n2 + (n - an0 if an0 else 0)
+    k_image(row, n, m, True, F, sg0, sh0, best)
+    tr = sh0 if sg0 == 1 else m + sh0
+    for k in range(n2):
+        i = k >> 1
+        off = n2 + (n - i if i else 0) if k & 1 else i
+        if off == boff:
+            continue
+        tie = True
+        for j in range(n):
+            if gr[off + j] != gr[boff + j]:
+                tie = False
+                break
+        if not tie:
+            continue
+        sg = -1 if k & 1 else 1
+        sh = (-sg * pos[i]) % m
+        k_image(row, n, m, True, F, sg, sh, img)
         for q in range(n):
             if img[q] != best[q]:
                 if img[q] < best[q]:
                     for r in range(n):
                         best[r] = img[r]
+                    tr = sh if sg == 1 else m + sh
                 break
     for q in range(n):
         row[q] = best[q]
+    return tr
 
 @_njit
 def k_need(need, ctr, cmask):
@@ -363,7 +415,7 @@ def grown(keys, vals):
 # The store-and-record steps below are written out three times on purpose: a helper returning
 # (index, added) made the loop 30% slower (6 @ 24's largest start: 8.2 s against 6.5 s), inlined or not.
 @_njit
-def k_explore(n, m, circle, F, rule_move, rule_to, rule_wrap, rule_stop, rule_look, garr, allowed, has_allowed,
+def k_explore(n, m, circle, F, rule_move, rule_to, rule_wrap, rule_stop, rule_look, garr, full, allowed, has_allowed,
               goals_mask, max_states,
                ckeys, cvals, copt_cnt, copt_t, copt_d, cdstar, skeys, svals, sT, sP, sF, dstart,
                S, htab, parent, term, loops, E, goals, ctr, vcount, vfirst, need, acc):
@@ -451,6 +503,8 @@ def k_explore(n, m, circle, F, rule_move, rule_to, rule_wrap, rule_stop, rule_lo
                         moving = True
             if not moving:
                 ctr[C_DEAD] += 1
+                if full:
+                    term[idx] = T_DEAD  # for the joint graph's reach bits; the loop has passed idx
                 vcount[P_TERM] += 1
                 if vfirst[P_TERM, 0] < 0:
                     vfirst[P_TERM, 0] = idx
@@ -472,7 +526,11 @@ def k_explore(n, m, circle, F, rule_move, rule_to, rule_wrap, rule_stop, rule_lo
                         row[q] = codes[q]
                     row[i] = c + rule_look[t, (d + 1) >> 1]
                     acc[A_TLOCAL] |= 1 << t
-                    k_canon_state(row, n, m, circle, F, garr, img, best)
+                    tr = 0
+                    if full:
+                        tr = k_canon_full(row, n, m, F, pos, gr, canon, img, best)
+                    else:
+                        k_canon_state(row, n, m, circle, F, garr, img, best)
                     j, added = k_find_or_add(S, htab, row, n, CB, ctr, parent, idx, max_states)
                     if j < 0:
                         ctr[C_COMPLETE] = 0
@@ -481,7 +539,7 @@ def k_explore(n, m, circle, F, rule_move, rule_to, rule_wrap, rule_stop, rule_lo
                     ne = ctr[C_NE]
                     E[ne, 0] = idx
                     E[ne, 1] = j
-                    E[ne, 2] = i
+                    E[ne, 2] = i | (tr << 8)  # the isometry onto the stored state (full: joint graphs)
                     ctr[C_NE] = ne + 1
                     if has_allowed and not (allowed >> t) & 1:
                         vcount[P_TI] += 1
@@ -506,7 +564,11 @@ def k_explore(n, m, circle, F, rule_move, rule_to, rule_wrap, rule_stop, rule_lo
                 k_sort_row(row, n)
             elif rule_wrap[c]:
                 k_sort_row(row, n)
-            k_canon_state(row, n, m, circle, F, garr, img, best)
+            tr = 0
+            if full:
+                tr = k_canon_full(row, n, m, F, pos, gr, canon, img, best)
+            else:
+                k_canon_state(row, n, m, circle, F, garr, img, best)
             j, added = k_find_or_add(S, htab, row, n, CB, ctr, parent, idx, max_states)
             if j < 0:
                 ctr[C_COMPLETE] = 0
@@ -515,10 +577,10 @@ def k_explore(n, m, circle, F, rule_move, rule_to, rule_wrap, rule_stop, rule_lo
             ne = ctr[C_NE]
             E[ne, 0] = idx
             E[ne, 1] = j
-            E[ne, 2] = i
+            E[ne, 2] = i | (tr << 8)  # the isometry onto the stored state (full: joint graphs)
             ctr[C_NE] = ne + 1
             if added and hit >= 0:
-                term[j] = 1
+                term[j] = T_COLL
                 ctr[C_COLL] += 1
             if hit >= 0:
                 vcount[P_COLL] += 1
@@ -531,6 +593,8 @@ def k_explore(n, m, circle, F, rule_move, rule_to, rule_wrap, rule_stop, rule_lo
             else:
                 after = cdstar[ment[i]]
                 if dpos - after != 1:
+                    if full:
+                        E[ne, 2] |= E_MIN  # for the joint graph's reach bits
                     vcount[P_MIN] += 1
                     if vfirst[P_MIN, 0] < 0:
                         vfirst[P_MIN, 0] = idx
@@ -541,7 +605,11 @@ def k_explore(n, m, circle, F, rule_move, rule_to, rule_wrap, rule_stop, rule_lo
                 for q in range(n):
                     row[q] = codes[q]
                 row[i] = rule_stop[c]
-                k_canon_state(row, n, m, circle, F, garr, img, best)
+                tr = 0
+                if full:
+                    tr = k_canon_full(row, n, m, F, pos, gr, canon, img, best)
+                else:
+                    k_canon_state(row, n, m, circle, F, garr, img, best)
                 j, added = k_find_or_add(S, htab, row, n, CB, ctr, parent, idx, max_states)
                 if j < 0:
                     ctr[C_COMPLETE] = 0
@@ -550,9 +618,88 @@ def k_explore(n, m, circle, F, rule_move, rule_to, rule_wrap, rule_stop, rule_lo
                 ne = ctr[C_NE]
                 E[ne, 0] = idx
                 E[ne, 1] = j
-                E[ne, 2] = i
+                E[ne, 2] = i | (tr << 8)  # the isometry onto the stored state (full: joint graphs)
                 ctr[C_NE] = ne + 1
         idx += 1
     ctr[C_IDX] = idx
     return K_DONE
 
+
+
+# reach bits of a joint graph: a collision, a min_sum break, a deadlock, a state not expanded (the
+# bound) are reachable; bits 0 .. m/n - 1: the regular n-gon of that offset is
+B_COLL, B_MIN, B_DEAD, B_OPEN = 62, 61, 60, 59
+
+
+@_njit
+def k_reach_back(ns, E, ne, term, goals, n_goal, S, SX, side, m, expanded):
+    """For every state of a joint graph (``k_explore`` with ``full``) the bits of what its runs reach
+    (``B_*``, and the goal polygons by offset x mod side, in the state's own coordinates); the states
+    from ``expanded`` on were not expanded.
+
+    The least fixpoint of reach[src] |= own | g^-1 reach[dst] over the edges (g: the isometry onto the
+    stored dst), by a worklist over the reversed edges; a state's bits only grow, so it is queued at
+    most side + 5 times.
+    """
+    reach = _np.zeros(ns, _np.int64)
+    rptr = _np.zeros(ns + 1, _np.int64)
+    for k in range(ne):
+        rptr[E[k, 1] + 1] += 1
+    for v in range(ns):
+        rptr[v + 1] += rptr[v]
+    redge = _np.empty(ne, _np.int64)
+    fill = rptr[:ns].copy()
+    for k in range(ne):
+        d = E[k, 1]
+        redge[fill[d]] = k
+        fill[d] += 1
+    fill = _np.empty(0, _np.int64)
+    for v in range(ns):
+        if v >= expanded:
+            reach[v] = _np.int64(1) << B_OPEN
+        elif term[v] == T_COLL:
+            reach[v] = _np.int64(1) << B_COLL
+        elif term[v] == T_DEAD:
+            reach[v] = _np.int64(1) << B_DEAD
+    for k in range(ne):
+        if E[k, 2] & E_MIN:
+            reach[E[k, 0]] |= _np.int64(1) << B_MIN
+    for q in range(n_goal):
+        v = goals[q]
+        reach[v] |= _np.int64(1) << ((S[v, 0] >> SX) % side)
+    queue = _np.empty(ns, _np.int64)
+    queued = _np.zeros(ns, _np.int8)
+    head = 0
+    size = 0
+    for v in range(ns):
+        if reach[v]:
+            queue[size] = v
+            queued[v] = 1
+            size += 1
+    flags = (_np.int64(1) << B_COLL) | (_np.int64(1) << B_MIN) | (_np.int64(1) << B_DEAD) | (_np.int64(1) << B_OPEN)
+    while size:
+        v = queue[head]
+        head = (head + 1) % ns
+        size -= 1
+        queued[v] = 0
+        bv = reach[v]
+        for r in range(rptr[v], rptr[v + 1]):
+            k = redge[r]
+            src = E[k, 0]
+            tr = (E[k, 2] & (E_MIN - 1)) >> 8
+            got = bv
+            if tr:
+                # the isometry x -> sg * x + sh mapped dst's concrete state onto the stored one: undo it
+                sg = -1 if tr >= m else 1
+                sh = tr - m if tr >= m else tr
+                got = bv & flags
+                for o in range(side):
+                    if (bv >> o) & 1:
+                        got |= _np.int64(1) << ((sg * (o - sh)) % side)
+            if reach[src] | got != reach[src]:
+                reach[src] |= got
+                if not queued[src]:
+                    queue[(head + size) % ns] = src
+                    queued[src] = 1
+                    size += 1
+    return reach

@@ -98,6 +98,74 @@ def _grow_rows(a, cap, fill=0):
     return b
 
 
+class KernelRun:
+    """The kernel's state store and counters for one exploration, from ``first`` (rows of sorted codes,
+    distinct, each a start) until it is done; ``run`` fills in classes and grows the arrays as the
+    kernel asks, and goes on from where it stopped (a joint graph adds its next root in between).
+    ``run(full=True)``: states up to every isometry of the ring, each edge's actor field then also
+    holding the isometry (``kernel.k_canon_full``) in its bits 8 and up (``joint``)."""
+
+    def __init__(self, n, first, bits):
+        cap = 256
+        while cap < 2 * len(first):
+            cap *= 2
+        self.S = _np.zeros((cap, n), _np.int32)
+        self.htab = _np.full((2 * cap, 3), -1, _np.int64)
+        self.parent = _np.zeros(cap, _np.int32)
+        self.term = _np.zeros(cap, _np.int8)
+        self.loops = _np.zeros(cap, _np.int32)
+        self.E = _np.zeros((1024, 3), _np.int32)
+        self.goals = _np.zeros(16, _np.int64)
+        self.ctr = _np.zeros(8, _np.int64)
+        self.vcount = _np.zeros(5, _np.int64)
+        self.vfirst = _np.full((5, 6), -1, _np.int64)
+        self.need = _np.zeros(K.NEED_MAX, _np.int64)
+        self.acc = _np.zeros(5, _np.int64)
+        self.S[:len(first)] = first
+        self.parent[:len(first)] = -1
+        self.ctr[K.C_NS] = len(first)
+        self.ctr[K.C_COMPLETE] = 1
+        K.k_rehash(self.S, len(first), n, bits.CB, self.htab)
+
+    def grow(self, n, bits):
+        """Twice the room for states."""
+        cap = 2 * len(self.S)
+        for name in ("S", "parent", "term", "loops"):
+            setattr(self, name, _grow_rows(getattr(self, name), cap))
+        self.htab = None  # freed before its successor is made: it is the largest array
+        self.htab = _np.full((2 * cap, 3), -1, _np.int64)
+        K.k_rehash(self.S, int(self.ctr[K.C_NS]), n, bits.CB, self.htab)
+
+    def truncate(self, ns, ne, n_goal, n, bits):
+        """Back to its first ``ns`` states, ``ne`` edges and ``n_goal`` goals, all expanded (a joint graph
+        drops a root that outgrew its budget; the states before it reach only each other)."""
+        self.ctr[K.C_NS], self.ctr[K.C_NE], self.ctr[K.C_NGOAL], self.ctr[K.C_IDX] = ns, ne, n_goal, ns
+        self.ctr[K.C_COMPLETE] = 1
+        self.term[ns:] = 0
+        self.loops[ns:] = 0
+        self.htab[:] = -1
+        K.k_rehash(self.S, ns, n, bits.CB, self.htab)
+
+    def run(self, n, m, circle, bits, rules, garr, full, allowed_bits, has_allowed, goals_mask, max_states,
+            oracle, tbl, sums, dstart):
+        while True:
+            status = K.k_explore(n, m, circle, bits.F, *rules, garr, full, allowed_bits, has_allowed, goals_mask,
+                                 max_states, tbl.ckeys, tbl.cvals, tbl.copt_cnt, tbl.copt_t, tbl.copt_d, tbl.cdstar,
+                                 *sums, dstart, self.S, self.htab, self.parent, self.term, self.loops, self.E,
+                                 self.goals, self.ctr, self.vcount, self.vfirst, self.need, self.acc)
+            if status == K.K_DONE:
+                return
+            if status == K.K_NEED_CLASS:
+                fill_classes(oracle, tbl, self.need[:self.ctr[K.C_NEED]])
+                continue
+            if self.ctr[K.C_NS] + 3 * n + 1 > len(self.S):
+                self.grow(n, bits)
+            if self.ctr[K.C_NE] + 3 * n + 1 > len(self.E):
+                self.E = _grow_rows(self.E, 2 * len(self.E))
+            if self.ctr[K.C_NGOAL] + 1 > len(self.goals):
+                self.goals = _grow_rows(self.goals, 2 * len(self.goals))
+
+
 def explore_compiled(start, settings, sem, oracle, polys, group, canon, d_start, allowed,
                      summaries: SummaryTable | None = None) -> Exploration:
     """The compiled loop (see the module docstring).  With ``summaries`` (the circle only) it stops at
@@ -106,50 +174,16 @@ def explore_compiled(start, settings, sem, oracle, polys, group, canon, d_start,
     m, circle = spec.ticks, spec.domain == "circle"
     n = len(start)
     bits = BitCodes.get(m, circle, sem.delta)
-    r_move, r_to, r_wrap, r_stop, r_look = bits.rule_tables(sem.rigid)
     tbl = class_arrays(oracle, n)
     garr = _np.array([(g.sign, g.shift) for g in canon.group], _np.int64).reshape(-1, 2)
     goals_mask = _np.array(sorted(goal_masks(spec, n)), _np.int64)
     allowed_bits = sum(1 << t for t in allowed) if allowed is not None else 0
-    cap, ecap, gcap = 256, 1024, 16
-    S = _np.zeros((cap, n), _np.int32)
-    htab = _np.full((2 * cap, 3), -1, _np.int64)
-    parent = _np.zeros(cap, _np.int32)
-    term = _np.zeros(cap, _np.int8)
-    loops = _np.zeros(cap, _np.int32)
-    E = _np.zeros((ecap, 3), _np.int32)
-    goals = _np.zeros(gcap, _np.int64)
-    ctr = _np.zeros(8, _np.int64)
-    vcount = _np.zeros(5, _np.int64)
-    vfirst = _np.full((5, 6), -1, _np.int64)
-    need = _np.zeros(K.NEED_MAX, _np.int64)
-    acc = _np.zeros(5, _np.int64)
     sums = empty_arrays() if summaries is None else (summaries.keys, summaries.vals, summaries.T, summaries.P, summaries.F)
-    S[0] = sorted(bits.code(r) for r in canon.canon(initial_state(start)))
-    parent[0] = -1
-    K.k_rehash(S, 1, n, bits.CB, htab)
-    ctr[K.C_NS] = 1
-    ctr[K.C_COMPLETE] = 1
-    while True:
-        status = K.k_explore(n, m, circle, bits.F, r_move, r_to, r_wrap, r_stop, r_look, garr, allowed_bits,
-                             allowed is not None, goals_mask, settings.max_states,
-                             tbl.ckeys, tbl.cvals, tbl.copt_cnt, tbl.copt_t, tbl.copt_d, tbl.cdstar,
-                             *sums, d_start if summaries is not None else -1,
-                             S, htab, parent, term, loops, E, goals, ctr, vcount, vfirst, need, acc)
-        if status == K.K_DONE:
-            break
-        if status == K.K_NEED_CLASS:
-            fill_classes(oracle, tbl, need[:ctr[K.C_NEED]])
-            continue
-        if ctr[K.C_NS] + 3 * n + 1 > len(S):
-            cap = 2 * len(S)
-            S, parent, term, loops = _grow_rows(S, cap), _grow_rows(parent, cap), _grow_rows(term, cap), _grow_rows(loops, cap)
-            htab = _np.full((2 * cap, 3), -1, _np.int64)
-            K.k_rehash(S, int(ctr[K.C_NS]), n, bits.CB, htab)
-        if ctr[K.C_NE] + 3 * n + 1 > len(E):
-            E = _grow_rows(E, 2 * len(E))
-        if ctr[K.C_NGOAL] + 1 > len(goals):
-            goals = _grow_rows(goals, 2 * len(goals))
+    run = KernelRun(n, [sorted(bits.code(r) for r in canon.canon(initial_state(start)))], bits)
+    run.run(n, m, circle, bits, bits.rule_tables(sem.rigid), garr, False, allowed_bits, allowed is not None,
+            goals_mask, settings.max_states, oracle, tbl, sums, d_start if summaries is not None else -1)
+    S, parent, loops, E, goals = run.S, run.parent, run.loops, run.E, run.goals
+    ctr, vcount, vfirst, acc = run.ctr, run.vcount, run.vfirst, run.acc
     ns, ne = int(ctr[K.C_NS]), int(ctr[K.C_NE])
     complete = bool(ctr[K.C_COMPLETE])
     states = RowStates(bits, S[:ns])
@@ -207,3 +241,49 @@ def explore_compiled(start, settings, sem, oracle, polys, group, canon, d_start,
                                goal_bits | int(acc[K.A_PLEAF]), rec.first, complete)
     return Exploration(settings, sem, start, polys, group, states, parent_a, FlatEdges(flat), self_loops, rec.first,
                        rec.counts, complete, n_goal, int(ctr[K.C_DEAD]), int(ctr[K.C_COLL]), oracle, canon, summary, leaves)
+
+
+# What a verify command prints when ``warm_up`` is about to compile: library code holds the words, never prints.
+COMPILE_NOTICE = "compiling the explorer's kernel with numba, once (it is cached for later runs): 5 to 15 s on an idle core"
+
+
+def warm_up(on_compile=None) -> bool:
+    """Has numba compile the kernel and the compiled graph functions, or load them from its cache, before an
+    exploration needs them.  ``on_compile()`` is called once, just before numba starts compiling, and never when
+    everything loads from the cache; returns whether anything was compiled.
+
+    numba's cache (``cache=True``) is kept beside the package's sources (``__pycache__``), or in the user's cache
+    directory where those are not writable (``NUMBA_CACHE_DIR`` overrides both).  numba compiles again after an
+    edit of a source file (its index keeps the file's time stamp and size) or for a different numba, and this
+    announces it as any other compile.
+    """
+    try:
+        from numba.core import event
+    except ImportError:  # without numba, ``choose_loop`` never picks the kernel: nothing to compile
+        return False
+    from model.algorithms.registry import get_algorithm
+    from scheduler_explorer.explorer import explore_start
+    from scheduler_explorer.graphs import covering_walk
+    from scheduler_explorer.settings import ExploreSettings
+
+    class Notice(event.Listener):
+        compiled = False
+
+        def on_start(self, ev):  # one event per function compiled, callees included: the first one tells
+            if not self.compiled:
+                self.compiled = True
+                if on_compile is not None:
+                    on_compile()
+
+        def on_end(self, ev):
+            pass
+
+    notice = Notice()
+    with event.install_listener("numba:compile", notice):
+        # every call from Python into compiled code, with the argument types the loops pass
+        table = SummaryTable()
+        e = explore_start(12, (0, 1, 3), ExploreSettings(get_algorithm("paper", {})), loop="numba", summaries=table)
+        table.add(e.summary)
+        scc_labels(2, _np.array([[0, 1, 0], [1, 0, 0]], _np.int32), 2)
+        covering_walk([0, 1], [(0, 1), (1, 0)])
+    return notice.compiled

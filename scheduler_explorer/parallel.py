@@ -30,7 +30,12 @@ Backends:
 * ``"dask"``: ``dask.distributed.Client(address)`` for a running scheduler,
   or, with ``address=None``, a ``LocalCluster`` of worker processes with one
   thread each (2 workers, or ``jobs`` when larger); the table is
-  broadcast with ``Client.scatter``.
+  broadcast with ``Client.scatter``, and a sweep's settings (which hold a
+  whole decision table for ``table:FILE``) go to each worker once, not
+  with every task.  Each result is released as soon as it is received, so
+  a sweep of 165,288 starts (8 @ 32) does not pile its results up in the
+  workers' memory; ``stats`` says how many classes the table had and how
+  long it took (bench/bench_dask.py).
 
 Why Dask and not Ray: Dask's distributed scheduler is pure Python and
 installs from PyPI with pip alone (``dask[distributed]``, the optional
@@ -47,6 +52,7 @@ from __future__ import annotations
 import itertools
 import multiprocessing
 import os
+import time
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
 from model.errors import InputError
@@ -301,6 +307,7 @@ class DaskMapper:
                 raise InputError(f"cannot reach the Dask scheduler at {address}: {e}") from None
         self.n_workers = max(1, len(self.client.scheduler_info().get("workers", {})) or jobs)
         self._tags = itertools.count()
+        self.stats: dict = {}  # of the last sweep: classes in the decision table, seconds to compute it
 
     def __enter__(self):
         return self
@@ -324,22 +331,55 @@ class DaskMapper:
         if not items:
             return
         size = _chunk_size(len(items), self.n_workers, self.chunksize)
-        chunks = _chunks(items, size)
-        table_f = tag = None
         if _is_sweep_task(fn):
-            table: dict = {}
-            for key, ticks, with_traces, starts in _sweep_groups(items).values():
-                wchunks = [(key, ticks, with_traces, ch)
-                           for ch in _chunks(starts, max(1, len(starts) // (8 * self.n_workers) or 1))]
-                for f in as_completed(self.client.map(_class_facts_chunk, wchunks, pure=False)):
-                    table.update(f.result())
-            # a list of one: a scattered dict would become one piece of data per key
-            table_f = self.client.scatter([table], broadcast=True)[0]
-            tag = f"table-{os.getpid()}-{id(self)}-{next(self._tags)}"
-        futures = self.client.map(_run_chunk, [fn] * len(chunks), chunks, table=table_f, tag=tag, pure=False)
+            futures = self._sweep_futures(fn, items, size)
+        else:
+            chunks = _chunks(items, size)
+            futures = self.client.map(_run_chunk, [fn] * len(chunks), chunks, pure=False)
+        # Each result leaves the cluster once it is here: held futures would keep every start's result
+        # (traces included) in the workers' memory to the end of the sweep.
+        done = as_completed(futures)
+        del futures
         try:
-            for f in as_completed(futures):
-                yield from f.result()
+            for f in done:
+                part = f.result()
+                del f
+                yield from part
         finally:
-            for f in futures:
-                f.cancel()
+            left = list(done.futures)
+            done.clear()
+            if left:
+                self.client.cancel(left)
+
+    def _sweep_futures(self, fn, items, size):
+        """The decision table of all classes first (in parallel, merged here, sent once to every worker),
+        then the exploration: one task per chunk of starts, whose settings travel once per worker."""
+        from dask.distributed import as_completed
+
+        t0 = time.perf_counter()
+        groups = list(_sweep_groups(items).values())
+        table: dict = {}
+        for key, ticks, with_traces, starts in groups:
+            wchunks = [(key, ticks, with_traces, ch)
+                       for ch in _chunks(starts, max(1, len(starts) // (8 * self.n_workers) or 1))]
+            for f in as_completed(self.client.map(_class_facts_chunk, wchunks, pure=False)):
+                table.update(f.result())
+        self.stats.update(classes=len(table), table_seconds=time.perf_counter() - t0)
+        # a list of one: a scattered dict would become one piece of data per key
+        table_f = self.client.scatter([table], broadcast=True)[0]
+        del table  # the workers have it; this process needs no copy
+        tag = f"table-{os.getpid()}-{id(self)}-{next(self._tags)}"
+        futures = []
+        for key, ticks, with_traces, starts in groups:
+            # a decision table (table:FILE) is in the settings: big at n = 8, and the same for every task
+            head = self.client.scatter([(key, ticks, with_traces)])[0]
+            chunks = _chunks(starts, size)
+            futures += self.client.map(_run_sweep_chunk, [fn] * len(chunks), [head] * len(chunks), chunks,
+                                       table=table_f, tag=tag, pure=False)
+        return futures
+
+
+def _run_sweep_chunk(fn, head, starts, table=None, tag=None):
+    """``_run_chunk`` for starts of one settings group, the settings given once (``head``)."""
+    key, ticks, with_traces = head
+    return _run_chunk(fn, [(key, ticks, p, with_traces) for p in starts], table, tag)

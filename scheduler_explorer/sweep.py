@@ -17,7 +17,8 @@ from model.algorithms.registry import Algorithm, get_algorithm
 from model.algorithms.table import table_from_json
 from model.classes import class_of
 from model.costs import d_star
-from model.geometry import Ring, Segment, all_rings, all_segments
+from model.geometry import Ring, all_rings, all_segments
+from model.verdicts import Verdict
 from scheduler_explorer.explorer import ExploreSettings, explore_start, make_oracle
 from scheduler_explorer.settings import choose_loop, requested_loop, summaries_supported
 from scheduler_explorer.properties import PROPERTY_NAMES
@@ -35,6 +36,7 @@ class StartResult:
     verdicts: tuple[tuple[str, str], ...]
     traces: tuple[tuple[str, dict], ...] = ()
     summary: tuple[int, int, int, int] | None = None  # with summaries (``run_sweep(shared=True)``) only
+    joint: bool = False  # its unknown verdicts of joint.JOINT_PROPERTIES given to the joint graph (``run_sweep(joint=...)``)
 
     def verdict(self, prop: str) -> str:
         return dict(self.verdicts)[prop]
@@ -48,6 +50,7 @@ class SweepResult:
     starts: list[StartResult] = field(default_factory=list)
     interrupted: bool = False
     shared: bool = False  # explored with summaries (``run_sweep(shared=True)``): verdicts only
+    joint: tuple[int, int, int, bool] | None = None  # (starts, states, transitions, complete) of the joint graph
 
     @property
     def total_states(self) -> int:
@@ -224,7 +227,8 @@ def explore_shared(args) -> list[StartResult]:
 
 
 def run_sweep(n: int, ticks: int, settings: ExploreSettings, mapper=map, with_traces: bool = True,
-              progress=None, starts=None, shared: bool = False, loop: str | None = None) -> SweepResult:
+              progress=None, starts=None, shared: bool = False, loop: str | None = None,
+              joint: int | None = None, joint_root_budget: int | None = None) -> SweepResult:
     """Explore every start (or ``starts``); ``progress(done, total, result)`` is called after each, and with
     a ``KernelNote`` for ``result`` before this process first runs the compiled kernel.
 
@@ -233,6 +237,14 @@ def run_sweep(n: int, ticks: int, settings: ExploreSettings, mapper=map, with_tr
     the explorations are complete, far fewer states; no traces.  Circle sweeps on the compiled
     kernel only; otherwise it is ignored (``SweepResult.shared`` says which).  ``loop``: as
     ``explorer.explore_with``'s (the results are the same).
+
+    ``joint`` (a state bound; circle sweeps on the compiled kernel): the starts with a verdict of
+    ``joint.JOINT_PROPERTIES`` (collision_free, min_sum, terminates, reaches_optimum) left unknown
+    by the state bound are explored once more, all together in one joint graph of at most ``joint``
+    states (``scheduler_explorer.joint``), which decides what it can of those unknown verdicts
+    (``StartResult.joint``; ``SweepResult.joint``: its size).  Nothing else changes.  The
+    open starts go in by increasing states of their own exploration, each at most
+    ``joint_root_budget`` new states (``joint.explore_joint``'s ``root_budget``).
     """
     starts = starts_for(settings.domain, n, ticks) if starts is None else starts
     result = SweepResult(settings_key(settings), ticks, n)
@@ -262,7 +274,29 @@ def run_sweep(n: int, ticks: int, settings: ExploreSettings, mapper=map, with_tr
     finally:
         _swap_kernel_hook(before)
     result.starts.sort(key=lambda s: s.positions)
+    if joint and not result.interrupted and summaries_supported(settings, loop):
+        _decide_jointly(result, settings, joint, joint_root_budget, worker_for(key, ticks, False).oracle)
     return result
+
+
+def _decide_jointly(result: SweepResult, settings: ExploreSettings, bound: int, root_budget, oracle) -> None:
+    """``run_sweep``'s ``joint``: the open starts in one joint graph (``oracle``: this process's worker's)."""
+    from dataclasses import replace
+
+    from scheduler_explorer.joint import JOINT_PROPERTIES, explore_joint
+
+    open_ = [k for k, s in enumerate(result.starts) if any(s.verdict(p) == Verdict.UNKNOWN for p in JOINT_PROPERTIES)]
+    if not open_:
+        return
+    open_.sort(key=lambda k: (result.starts[k].states, result.starts[k].positions))
+    found = explore_joint(result.ticks, [result.starts[k].positions for k in open_], replace(settings, max_states=bound),
+                          oracle, root_budget)
+    for k in open_:
+        s = result.starts[k]
+        got = dict(found.verdicts[s.positions])
+        verdicts = tuple((p, got[p] if v == Verdict.UNKNOWN and p in got else v) for p, v in s.verdicts)
+        result.starts[k] = replace(s, verdicts=verdicts, joint=True)
+    result.joint = (len(open_), found.states, found.transitions, found.complete)
 
 
 SHARED_CHUNKS = 8  # tasks per D* layer of a shared sweep (each carries the summaries so far)

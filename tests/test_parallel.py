@@ -1,7 +1,9 @@
 """Identical results everywhere: naive mode, fast mode (compiled and pure-Python loops, and the
 generic loop), a process pool and a Dask local cluster."""
 
+import itertools
 import random
+import time
 
 import pytest
 
@@ -9,11 +11,12 @@ import scheduler_explorer.explorer as ex
 import scheduler_explorer.loop_compact as loop_compact
 import scheduler_explorer.loop_compiled as loop_compiled
 from model.algorithms.frame import Decision
-from model.algorithms.registry import ALGORITHMS, Algorithm, get_algorithm
+from model.algorithms.registry import Algorithm, get_algorithm
 from model.errors import InputError
 from model.geometry import Ring, all_rings
 from scheduler_explorer.explorer import ExploreSettings, explore_with
 from scheduler_explorer.oracle import CachedOracle, DomainSpec, NaiveOracle, ring_canonical
+import scheduler_explorer.parallel as parallel
 from scheduler_explorer.parallel import make_mapper
 from scheduler_explorer.semantics import AsyncCodec, Semantics, initial_state, successors
 from scheduler_explorer.settings import numba_available
@@ -119,6 +122,38 @@ def test_dask_local_cluster_is_identical(n, m, fast_4_16, fast_5_20):
     pytest.importorskip("dask.distributed")
     one = fast_4_16 if n == 4 else fast_5_20
     assert _sweep(n, m, FAST, jobs=2, backend="dask").starts == one.starts
+
+
+def test_dask_by_address_is_identical_and_keeps_no_result_it_gave(fast_4_16):
+    """A running cluster joined by its address, as a real one is; every result leaves the cluster once the
+    sweep has it (a held one would stay in a worker's memory until the sweep ends: at n = 8, 165,288 of them)."""
+    distributed = pytest.importorskip("dask.distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl:
+        with make_mapper(1, "dask", cl.scheduler_address) as mp:
+            assert mp.n_workers == 2
+            assert run_sweep(4, 16, FAST, mapper=mp.map, with_traces=True).starts == fast_4_16.starts
+            assert mp.stats["classes"] == 72  # one class per start: starts are canonical
+
+            def tasks():
+                return mp.client.run_on_scheduler(lambda dask_scheduler: len(dask_scheduler.tasks))
+
+            key = dict(sweep_mod.settings_key(FAST), loop="auto", n=4)
+            items = [(key, 16, s.positions, True) for s in fast_4_16.starts]
+            got = mp.map(sweep_mod.explore_one, items)
+            assert sorted(itertools.islice(got, len(items)), key=lambda r: r.positions) == fast_4_16.starts
+            for _ in range(200):  # the releases are messages: wait for them, up to 20 s
+                if tasks() == 0:
+                    break
+                time.sleep(0.1)
+            assert tasks() == 0  # while the generator is still open
+            got.close()
+
+
+def test_a_sweep_chunk_gets_its_settings_once():
+    key = dict(sweep_mod.settings_key(FAST), loop="auto", n=3)
+    starts = starts_for("circle", 3, 12)
+    one = parallel._run_sweep_chunk(sweep_mod.explore_one, (key, 12, True), starts)
+    assert one == parallel._run_chunk(sweep_mod.explore_one, [(key, 12, p, True) for p in starts])
 
 
 def test_bad_arguments():

@@ -1,15 +1,12 @@
 """Progress of ``verify check`` (issue 16, item 12): an estimate of the time left only once it can be
-honest, a line while the solver's queries run, and a line before the compiled kernel's first use."""
+honest, a line while the solver's queries run, and a line when the compiled kernel compiles."""
 
 from __future__ import annotations
 
 import io
 import os
 import re
-import subprocess
-import sys
 
-import pytest
 
 from model.algorithms.registry import get_algorithm
 from scheduler_explorer import sweep
@@ -75,17 +72,31 @@ def test_run_check_reports_the_solver_queries_until_the_last(monkeypatch):
     assert [a[1] for a in z3] == sorted(a[1] for a in z3)
 
 
-def test_a_terminal_line_is_ended_before_what_follows():
+def _compiling(monkeypatch, compiles: bool):
+    """``warm_up`` as when numba compiles (it calls ``on_compile``) or loads from its cache (it does not)."""
+    from scheduler_explorer import loop_compiled
+
+    def warm_up(on_compile=None):
+        if compiles:
+            on_compile()
+        return compiles
+
+    monkeypatch.setattr(loop_compiled, "warm_up", warm_up)
+    return loop_compiled.COMPILE_NOTICE
+
+
+def test_a_terminal_line_is_ended_before_what_follows(monkeypatch):
     class Tty(io.StringIO):
         def isatty(self):
             return True
 
+    notice = _compiling(monkeypatch, True)
     err = Tty()
     p = cmd_check.Progress(err, True)
     p("circle", 1, 3, R(5))
     assert not err.getvalue().endswith("\n")  # a terminal's line is redrawn in place
     p("circle", 1, 3, KernelNote())
-    assert err.getvalue().endswith(KernelNote().text + "\n")  # a line of its own, kept
+    assert err.getvalue().endswith(notice + "\n")  # a line of its own, kept
     p("circle", 2, 3, R(5))  # within 0.2 s of the note: not drawn
     p("circle", 3, 3, R(5))
     text = err.getvalue()
@@ -129,12 +140,9 @@ def test_the_kernel_note_is_for_this_process_only(monkeypatch):
     assert calls == ["mine"]
 
 
-def test_check_says_so_before_the_kernels_first_run_in_a_fresh_process(tmp_path):
-    env = dict(os.environ, MINSUM_KERNEL="numba")
-    p = subprocess.run([sys.executable, "-m", "verify.cli", "check", "--n", "3", "--no-proofs", "--out", "r"],
-                       cwd=tmp_path, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, timeout=600)
-    assert p.returncode == 1, p.stderr.decode()  # without Z3 four claims stay UNKNOWN
-    lines = p.stderr.decode().splitlines()
-    assert lines[0] == f"circle   {KernelNote().text}", lines
-    assert sum(KernelNote().text in line for line in lines) == 1, lines  # once a process
-    assert lines[1].startswith("circle   [")
+def test_a_kernel_loaded_from_the_cache_gets_no_line(monkeypatch):
+    _compiling(monkeypatch, False)
+    err = io.StringIO()
+    p = cmd_check.Progress(err, True)
+    p("circle", 1, 3, KernelNote())
+    assert err.getvalue() == ""  # the line is for a compile (tests/test_compile_notice.py runs both for real)

@@ -17,7 +17,7 @@ from model.costs import anchored_cost, brute_matching_cost, d_star, extremal, is
 from model.geometry import Ring, arc_dist
 from model.symmetry import reflections, rotations, symmetry_group
 from model.views import view
-from proofs.encoding import AnchoredRoutes, Config, arc, not_optimal, num, plan_misses
+from proofs.encoding import AnchoredRoutes, Config, arc, not_optimal, num, past_nearest, plan_misses
 
 OPT = resolve_options()
 ALG = get_algorithm("paper")
@@ -131,3 +131,31 @@ def test_every_reflection_type_is_a_distinct_line(n):
     c = config(ring)
     assert [ev(c.refl(k)) for k in range(n)] == [True] * n
     assert ev(c.lines) == n == len(reflections(ring))
+
+
+@given(st.fractions(-3, 3), st.integers(0, 2))
+def test_past_nearest_is_where_arc_grows(d, slack):
+    lo, hi = d - slack, d + Fraction(slack, 3)
+    frac = d - (d.numerator // d.denominator)
+    assert ev(past_nearest(num(d), lo, hi)) == (0 < frac < Fraction(1, 2))
+    if frac not in (0, Fraction(1, 2)):
+        eps = Fraction(1, 1000) * min(frac, abs(Fraction(1, 2) - frac), 1 - frac)
+        grows = arc_dist(d + eps, 0, 1) > arc_dist(d, 0, 1)
+        assert grows == ev(past_nearest(num(d), lo, hi))
+
+
+@pytest.mark.parametrize("n,m", [(4, 12), (5, 10), (6, 12)])
+def test_symmetric_starts_lose_no_configuration(n, m):
+    """claims._symmetric_start: every start with a line of symmetry has a relabelling with a line of type 0 (or 1,
+    n even), and every start with a rotational symmetry has one by n/p positions, p prime."""
+    from model.geometry import all_rings
+    from proofs.claims import _prime_rotation, _symmetric_start
+
+    for ring in all_rings(n, m):
+        relabelled = [config(Ring(m, tuple(sorted((x - ring.positions[r]) % m for x in ring.positions))))
+                      for r in range(n)]
+        if reflections(ring):
+            S, _, wlog = _symmetric_start(n, "line")
+            assert any(ev(z3.substitute(z3.Or(wlog), *zip(S.p[1:], c.p[1:]))) for c in relabelled), ring
+        if len(rotations(ring)) > 1:
+            assert ev(_prime_rotation(config(ring))), ring

@@ -8,6 +8,7 @@ import os
 from model.geometry import Segment
 from scheduler_explorer.explorer import DEFAULT_MAX_STATES, explore_start
 from scheduler_explorer.properties import PROPERTIES
+from scheduler_explorer.settings import choose_loop
 from verify.args import add_start_arguments, positive_int, start_from_args
 from verify.cmd_view import write_page
 from verify.common import (
@@ -47,6 +48,10 @@ def run(args, out, err) -> int:
         check_output_file(args.graph, "--graph")
     if args.itf is not None:  # an empty name is refused, not ignored
         check_output_dir(args.itf, "--itf")
+    if choose_loop(settings, len(start.positions), ticks) == "numba":  # compiled (announced) or loaded now
+        from scheduler_explorer.loop_compiled import COMPILE_NOTICE, warm_up
+
+        warm_up(lambda: print(COMPILE_NOTICE, file=err, flush=True))
     e = explore_start(ticks, start.positions, settings)
     files, texts, itf_files = {}, {}, {}
     shown = []  # (property, trace, file name) for report.html, which sits beside the traces

@@ -1,0 +1,196 @@
+"""Benchmark: the sweep of n = 8 at 32 ticks on a Dask cluster (issue 18, item 4); a script, not a test.
+
+    python bench/bench_dask.py                        # k = 1, 2 and 4 workers, every 200th start
+    python bench/bench_dask.py --workers 2 --stride 1000
+    python bench/bench_dask.py --stride 1             # every start: many hours on a 2-core machine
+
+For each k it starts a scheduler (``dask scheduler``) and k workers (``dask worker ADDRESS --nworkers 1
+--nthreads 1``), separate processes that stand in for k machines and join through the scheduler's address,
+waits until all k have joined, and runs the sweep through ``make_mapper(backend="dask", address=ADDRESS)``,
+connecting by address as it would to a real cluster.  Then it stops the workers and the scheduler.
+
+The whole sweep has 165,288 starts; one start takes about 0.1 to 0.3 s on average on this machine, and
+most of that is the few starts (about one in 170) that run into the state bound, so all of it would take
+many hours.  By default it runs a fixed subset: every STRIDE-th start of ``starts_for("circle", 8, 32)``
+(canonical starts in lexicographic order), from the first.  Totals for all starts are then the subset's
+times STRIDE, printed as extrapolations (marked ~); the subset is systematic, not random, so it is the
+same on every run.
+
+It reports per k: starts, reduced states, the starts that hit the state bound (their unfound violations
+are UNKNOWN, never HOLDS), wall time of the decision table of all classes and of the whole sweep, the
+speed-up over one worker, and the peak resident memory (getrusage maxrss) of every worker process and of
+this one (the client, which merges the decision table).  The results must be identical for every k.
+
+A k larger than the cores runs oversubscribed: the workers then share the cores (and the scheduler and
+the client share them too), so the speed-up stops growing at the core count.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from collections import Counter
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from model.algorithms.registry import get_algorithm  # noqa: E402
+from model.verdicts import Verdict  # noqa: E402
+from scheduler_explorer.explorer import ExploreSettings  # noqa: E402
+from scheduler_explorer.parallel import make_mapper  # noqa: E402
+from scheduler_explorer.sweep import run_sweep, starts_for  # noqa: E402
+
+N, TICKS = 8, 32
+WORKER_COUNTS = (1, 2, 4)
+STRIDE = 200
+JOIN_TIMEOUT = 120  # seconds for the scheduler to start and the workers to join
+
+
+def usage() -> tuple[float, float]:
+    """This process's peak resident set in MiB (Linux reports kilobytes) and its CPU seconds so far."""
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_maxrss / 1024, r.ru_utime + r.ru_stime
+
+
+class Cluster:
+    """A scheduler and k worker processes on this machine, joined by address; stopped on exit."""
+
+    def __init__(self, k: int, workdir: str):
+        self.k, self.workdir = k, workdir
+        self.procs: list[subprocess.Popen] = []
+        self.address = None
+
+    def _start(self, *argv) -> subprocess.Popen:
+        env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])))
+        log = open(os.path.join(self.workdir, f"process-{len(self.procs)}.log"), "w")
+        p = subprocess.Popen([sys.executable, "-m", "dask", *argv], cwd=self.workdir, env=env,
+                             stdout=log, stderr=subprocess.STDOUT)
+        log.close()
+        self.procs.append(p)
+        return p
+
+    def __enter__(self):
+        from dask.distributed import Client
+
+        info = os.path.join(self.workdir, "scheduler.json")
+        self._start("scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard", "--scheduler-file", info)
+        deadline = time.monotonic() + JOIN_TIMEOUT
+        while not os.path.exists(info) or not os.path.getsize(info):
+            if time.monotonic() > deadline or self.procs[0].poll() is not None:
+                raise RuntimeError(f"the scheduler did not start (see {self.workdir})")
+            time.sleep(0.2)
+        time.sleep(0.2)  # the file is written whole once it is non-empty, but give it its newline
+        with open(info) as f:
+            self.address = json.load(f)["address"]
+        for i in range(self.k):
+            self._start("worker", self.address, "--nworkers", "1", "--nthreads", "1", "--no-dashboard",
+                        "--name", f"machine-{i + 1}", "--local-directory", self.workdir)
+        with Client(self.address, timeout="30s") as c:
+            c.wait_for_workers(self.k, timeout=JOIN_TIMEOUT)
+        return self
+
+    def worker_usage(self) -> dict[str, tuple[float, float]]:
+        """Peak resident MiB and CPU seconds of each worker process, by worker name."""
+        from dask.distributed import Client
+
+        with Client(self.address, timeout="30s") as c:
+            names = {a: w.get("name", a) for a, w in c.scheduler_info()["workers"].items()}
+            return {str(names[a]): v for a, v in sorted(c.run(usage).items())}
+
+    def __exit__(self, *exc):
+        for p in reversed(self.procs):  # workers first, the scheduler last
+            if p.poll() is None:
+                p.terminate()
+        for p in self.procs:
+            try:
+                p.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
+        return False
+
+
+def run_one(k: int, settings, starts, quiet: bool) -> dict:
+    with tempfile.TemporaryDirectory(prefix="bench-dask-") as workdir, Cluster(k, workdir) as cluster:
+        t0 = time.perf_counter()
+        last = [t0]
+
+        def progress(done, total, r):
+            now = time.perf_counter()
+            if not quiet and (now - last[0] > 30 or done == total):
+                last[0] = now
+                print(f"  k={k}: {done}/{total} starts, {now - t0:.0f} s", file=sys.stderr, flush=True)
+
+        with make_mapper(1, "dask", cluster.address) as mp:
+            result = run_sweep(N, TICKS, settings, mapper=mp.map, with_traces=True, starts=starts, progress=progress)
+            stats = dict(mp.stats)
+        wall = time.perf_counter() - t0
+        used = cluster.worker_usage()
+        load = os.getloadavg()[0]
+    verdicts = Counter(v for s in result.starts for _, v in s.verdicts)
+    return {
+        "workers": k, "starts": len(result.starts), "states": result.total_states,
+        "transitions": result.total_transitions,
+        "bound_hit": sum(not s.complete for s in result.starts),
+        "verdicts": {Verdict(v).word: c for v, c in sorted(verdicts.items())},
+        "table_classes": stats.get("classes"), "table_s": stats.get("table_seconds"), "wall_s": wall,
+        "worker_peak_mib": {w: u[0] for w, u in used.items()}, "worker_cpu_s": sum(u[1] for u in used.values()),
+        "client_peak_mib": usage()[0], "load": load,
+        "fingerprint": [(s.positions, s.states, s.transitions, s.complete, s.verdicts) for s in result.starts],
+    }
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--workers", type=int, nargs="+", default=list(WORKER_COUNTS), help="worker counts k to run")
+    ap.add_argument("--stride", type=int, default=STRIDE, help="every STRIDE-th start (1: all of them)")
+    ap.add_argument("--max-states", type=int, help="state bound per start (default: the explorer's)")
+    ap.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    args = ap.parse_args(argv)
+
+    from scheduler_explorer.loop_compiled import COMPILE_NOTICE, warm_up
+
+    # compiled (or loaded) here, before any clock runs: the workers then load it from numba's cache
+    warm_up(lambda: print(COMPILE_NOTICE, file=sys.stderr, flush=True))
+    settings = ExploreSettings(get_algorithm("paper"))
+    if args.max_states:
+        settings = ExploreSettings(settings.algorithm, max_states=args.max_states)
+    everything = starts_for("circle", N, TICKS)
+    starts = everything[::args.stride]
+    print(f"n = {N} at {TICKS} ticks: {len(everything):,} starts; this run: every {args.stride}th, "
+          f"{len(starts):,} starts; state bound {settings.max_states:,}; {os.cpu_count()} cores")
+    rows = []
+    for k in args.workers:
+        rows.append(run_one(k, settings, starts, args.quiet))
+    one = next((r["wall_s"] for r in rows if r["workers"] == 1), None)  # the speed-ups are over k = 1
+    ex = " (extrapolated: times the stride)" if args.stride > 1 else ""
+    print(f"\n{'k':>2} {'starts':>7} {'states':>11} {'at bound':>8} {'table s':>8} {'wall s':>8} {'speed-up':>8} "
+          f"{'worker CPU s':>12} {'worker peak MiB':>15} {'client MiB':>10} {'load':>5}   all starts{ex}")
+    for r in rows:
+        speed = f"{one / r['wall_s']:.2f}" if one else "-"
+        print(f"{r['workers']:>2} {r['starts']:>7,} {r['states']:>11,} {r['bound_hit']:>8} {r['table_s']:>8.1f} "
+              f"{r['wall_s']:>8.1f} {speed:>8} {r['worker_cpu_s']:>12.1f} {max(r['worker_peak_mib'].values()):>15,.0f} "
+              f"{r['client_peak_mib']:>10,.0f} {r['load']:>5.1f}   {'~' if ex else ''}{r['wall_s'] * args.stride / 3600:.2f} h wall, "
+              f"{'~' if ex else ''}{r['worker_cpu_s'] * args.stride / 3600:.2f} h of worker CPU")
+    for r in rows:
+        print(f"k={r['workers']}: verdicts {r['verdicts']}; worker peaks (MiB) "
+              + ", ".join(f"{w} {v:,.0f}" for w, v in r["worker_peak_mib"].items()))
+    same = all(r["fingerprint"] == rows[0]["fingerprint"] for r in rows)
+    print(f"identical results for every k: {'yes' if same else 'NO'}")
+    print("load: the 1-minute load average of this machine at the end of each run (other work included)")
+    if ex and rows:
+        r = rows[0]
+        print(f"extrapolated to all {len(everything):,} starts (times {args.stride}): ~{r['states'] * args.stride:,} "
+              f"states, ~{r['bound_hit'] * args.stride:,} starts at the state bound (UNKNOWN where no violation was found)")
+    return 0 if same else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

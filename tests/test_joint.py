@@ -1,0 +1,211 @@
+"""Joint graphs (``scheduler_explorer.joint``): one state graph for all starts, up to every isometry,
+against the plain explorer start by start, SPIN on small starts, and the full canonical form."""
+
+import shutil
+
+import numpy as np
+import pytest
+from hypothesis import given, settings as hsettings, strategies as st
+
+from model.algorithms.registry import get_algorithm
+from model.errors import InputError
+from model.geometry import Ring
+from model.verdicts import Verdict
+from scheduler_explorer import kernel as K
+from scheduler_explorer.explorer import ExploreSettings, explore_start
+from scheduler_explorer.joint import JOINT_PROPERTIES, explore_joint
+from scheduler_explorer.kernel_codes import BitCodes
+from scheduler_explorer.promela import build_model
+from scheduler_explorer.spin import check_model
+from scheduler_explorer.settings import numba_available
+from scheduler_explorer.sweep import run_sweep, starts_for
+
+pytestmark = pytest.mark.skipif(not numba_available(), reason="joint graphs need the compiled kernel (numba)")
+
+
+def _compare(alg, n, m, **options):
+    """(joint result, plain sweep) with every start's joint verdicts checked against the plain ones."""
+    settings = ExploreSettings(get_algorithm(alg, options) if options else get_algorithm(alg))
+    plain = run_sweep(n, m, settings, with_traces=False)
+    joint = explore_joint(m, [s.positions for s in plain.starts], settings)
+    assert joint.complete and all(s.complete for s in plain.starts)
+    for s in plain.starts:
+        got = dict(joint.verdicts[s.positions])
+        assert tuple(got) == JOINT_PROPERTIES
+        for p, v in got.items():
+            # terminates with a min_sum break needs the fair-cycle search, which the joint graph leaves out
+            if p == "terminates" and v == Verdict.UNKNOWN:
+                assert got["min_sum"] == Verdict.REFUTED, s.positions
+            else:
+                assert v == s.verdict(p), (s.positions, p)
+    return joint, plain
+
+
+def _refuted(plain, prop):
+    return sum(1 for s in plain.starts if s.verdict(prop) == Verdict.REFUTED)
+
+
+# every start of n <= 5 at the default ticks (4n), the planted bugs (which collide and stop off the
+# optimum), and the other tick counts of the benchmark and of tests/test_summaries.py
+CASES = [("paper", 3, 12), ("paper", 4, 16), ("paper", 5, 20), ("bug-no-free-path", 5, 20), ("bug-longer-arc", 4, 16)]
+SLOW_CASES = [("paper", 3, 18), ("paper", 4, 24), ("bug-no-free-path", 3, 12), ("bug-no-free-path", 4, 16),
+              ("bug-longer-arc", 3, 12), ("bug-longer-arc", 5, 20), ("bug-orientation-tie", 4, 16),
+              ("bug-orientation-tie", 5, 20), ("paper", 5, 30), ("paper", 6, 24), ("bug-no-free-path", 4, 24),
+              ("bug-longer-arc", 4, 24)]
+
+
+@pytest.mark.parametrize("case", CASES + [pytest.param(c, marks=pytest.mark.slow) for c in SLOW_CASES],
+                         ids=lambda c: "-".join(map(str, c)))
+def test_joint_verdicts_are_the_plain_ones(case):
+    joint, plain = _compare(*case)
+    assert joint.states < plain.total_states or plain.total_states < 100
+    if case[0] in ("bug-no-free-path", "bug-longer-arc") and case[1] > 3:  # not all HOLDS: these bugs collide
+        assert _refuted(plain, "collision_free") > 0
+
+
+def _plain_polygons(m, start, settings):
+    """The goal polygons a start's runs stop on, from its own exploration (stored states are
+    representatives under its group: their images are reached too)."""
+    e = explore_start(m, start, settings)
+    got = set()
+    for state in e.states:
+        pos = tuple(r[0] for r in state)
+        if all(r[1] < 0 for r in state) and len(set(pos)) == len(pos) and Ring(m, tuple(sorted(pos))).is_uniform():
+            for g in e.group:
+                got.add(tuple(sorted(g.apply(x, m) for x in pos)))
+    return got
+
+
+@pytest.mark.parametrize("alg,n,m", [("paper", 4, 16), ("bug-longer-arc", 4, 16), ("paper", 3, 18),
+                                     pytest.param("paper", 5, 20, marks=pytest.mark.slow),
+                                     pytest.param("bug-no-free-path", 5, 20, marks=pytest.mark.slow)])
+def test_joint_polygons_are_the_ones_each_start_stops_on(alg, n, m):
+    # reaches_optimum at every n <= 5 holds for every algorithm here, so this checks the part of the
+    # joint graph it rests on: each start's polygons, mapped back through the isometries on its edges
+    settings = ExploreSettings(get_algorithm(alg))
+    starts = starts_for("circle", n, m)
+    joint = explore_joint(m, starts, settings)
+    for p in starts:
+        assert set(joint.polygons[p]) == _plain_polygons(m, p, settings), p
+    if (alg, n, m) == ("paper", 4, 16):  # starts whose runs can stop on either of two polygons
+        assert sum(len(v) > 1 for v in joint.polygons.values()) > 0
+
+
+@pytest.mark.slow
+def test_joint_options_that_move_unsolvable_starts():
+    # I3 and I6 starts moving: runs that break min_sum and wander, as the open starts of 6 @ 36 do
+    joint, plain = _compare("paper", 4, 16, unsolvable="proceed", i5="proceed")
+    assert plain.counts()["min_sum"] > 0
+
+
+def test_pinned_joint_state_counts():
+    # every start of 5 @ 20 in one graph: 4,954 states against the plain sweep's 32,009
+    s = ExploreSettings(get_algorithm("paper"))
+    assert explore_joint(20, starts_for("circle", 5, 20), s).states == 4954
+
+
+def test_bound_leaves_later_roots_unknown_and_keeps_what_it_decides():
+    # roots are explored one after the other: the bound leaves the later ones (and those reaching a
+    # state it left unexpanded) unknown; whatever the cut graph decides, the whole one decides alike
+    starts = starts_for("circle", 5, 20)
+    r = explore_joint(20, starts, ExploreSettings(get_algorithm("bug-no-free-path"), max_states=1000))
+    assert not r.complete and r.states == 1000
+    full = explore_joint(20, starts, ExploreSettings(get_algorithm("bug-no-free-path")))
+    assert full.complete
+    got = [v for vs in r.verdicts.values() for _, v in vs]
+    assert Verdict.UNKNOWN in got and Verdict.HOLDS in got and Verdict.REFUTED in got
+    for p, vs in r.verdicts.items():
+        for (prop, v), (_, w) in zip(vs, full.verdicts[p]):
+            assert v == Verdict.UNKNOWN or v == w, (p, prop)
+
+
+def test_joint_rejects_what_it_cannot_run():
+    with pytest.raises(InputError):
+        explore_joint(12, [(0, 4, 8)], ExploreSettings(get_algorithm("paper"), domain="segment"))
+    with pytest.raises(InputError):
+        explore_joint(12, [(0, 4, 8), (0, 1, 2, 3)], ExploreSettings(get_algorithm("paper")))
+
+
+@hsettings(max_examples=200, deadline=None)
+@given(st.data())
+def test_full_canonical_form_is_one_per_class(data):
+    m = data.draw(st.sampled_from([12, 20, 36]))
+    n = data.draw(st.integers(3, 6))
+    pos = data.draw(st.lists(st.integers(0, m - 1), min_size=n, max_size=n, unique=True))
+    if data.draw(st.booleans()):  # a collision state: two robots on one tick
+        pos[1] = pos[0]
+    robots = []
+    for x in pos:
+        if data.draw(st.booleans()):
+            robots.append((x, -1, 0, 0))
+        else:
+            robots.append((x, data.draw(st.integers(0, m - 1)), data.draw(st.sampled_from([-1, 1])),
+                           data.draw(st.integers(0, 1))))
+    sg, sh = data.draw(st.sampled_from([-1, 1])), data.draw(st.integers(0, m - 1))
+    bits = BitCodes.get(m, True, 1)
+
+    def canon(state):
+        row = np.array(sorted(bits.code(r) for r in state), np.int64)
+        tr = K.k_canon_full(row, n, m, bits.F, *(np.empty(k * n, np.int64) for k in (1, 4, 1, 1, 1)))
+        return tuple(int(c) for c in row), int(tr)
+
+    def moved(state, a, b):
+        return tuple(sorted(((a * x + b) % m, -1 if t < 0 else (a * t + b) % m, d * a, v) for x, t, d, v in state))
+
+    state = tuple(sorted(robots))
+    rep, tr = canon(state)
+    assert canon(moved(state, sg, sh))[0] == rep  # one representative per class
+    a, b = (-1, tr - m) if tr >= m else (1, tr)
+    assert tuple(sorted(bits.code(r) for r in moved(state, a, b))) == rep  # the isometry it reports
+
+
+@pytest.mark.parametrize("alg,shared", [("bug-no-free-path", False), ("paper", True)])
+def test_sweep_decides_the_starts_cut_by_the_bound_jointly(alg, shared):
+    # 5 @ 20 with a bound of 40 states per start: starts stop at it, and the joint graph of those
+    # gives them the verdicts of the unbounded sweep; the other verdicts and starts are untouched
+    n, m = 5, 20
+    full = run_sweep(n, m, ExploreSettings(get_algorithm(alg)), with_traces=False)
+    cut = run_sweep(n, m, ExploreSettings(get_algorithm(alg), max_states=40), with_traces=False, shared=shared)
+    got = run_sweep(n, m, ExploreSettings(get_algorithm(alg), max_states=40), with_traces=False, shared=shared,
+                    joint=1_000_000)
+    opened = [s for s in cut.starts if any(s.verdict(p) == Verdict.UNKNOWN for p in JOINT_PROPERTIES)]
+    assert opened and got.joint[0] == len(opened) and got.joint[3]
+    assert all(c.verdict(p) != Verdict.UNKNOWN for c in got.starts for p in ("collision_free", "min_sum", "reaches_optimum"))
+    for a, b, c in zip(full.starts, cut.starts, got.starts):
+        assert a.positions == b.positions == c.positions
+        assert c.joint == (b in opened)
+        for p in JOINT_PROPERTIES:
+            assert c.verdict(p) == a.verdict(p) or (p == "terminates" and c.verdict(p) == Verdict.UNKNOWN)
+        assert [v for p, v in c.verdicts if p not in JOINT_PROPERTIES] == [v for p, v in b.verdicts if p not in JOINT_PROPERTIES]
+
+
+@pytest.mark.skipif(shutil.which("spin") is None or shutil.which("gcc") is None, reason="spin and gcc are needed")
+@pytest.mark.parametrize("alg,n,m,starts", [
+    ("bug-no-free-path", 4, 16, [(0, 1, 3, 5), (0, 1, 2, 7), (0, 2, 5, 9)]),
+    ("bug-longer-arc", 4, 16, [(0, 1, 3, 5), (0, 1, 4, 6)]),
+    ("paper", 5, 20, [(0, 1, 3, 6, 10), (0, 2, 3, 7, 12)]),
+])
+def test_joint_verdicts_are_spins(alg, n, m, starts):
+    # SPIN searches each start's whole unreduced state space; the joint graph has them all at once
+    settings = ExploreSettings(get_algorithm(alg))
+    joint = explore_joint(m, starts, settings)
+    for p in starts:
+        spin = check_model(build_model(m, p, ExploreSettings(get_algorithm(alg), reduction="none"))).verdicts()
+        got = dict(joint.verdicts[p])
+        assert {q: str(got[q]) for q in ("collision_free", "min_sum", "reaches_optimum")} == \
+            {q: spin[q] for q in ("collision_free", "min_sum", "reaches_optimum")}, p
+        if got["terminates"] != Verdict.UNKNOWN:  # pan's invalid end states are the deadlocks
+            assert (got["terminates"] == Verdict.REFUTED) == (spin["deadlock"] == "violated"), p
+
+
+def test_root_budget_drops_the_roots_that_outgrow_it():
+    starts = starts_for("circle", 5, 20)
+    s = ExploreSettings(get_algorithm("bug-no-free-path"))
+    full = explore_joint(20, starts, s)
+    some = explore_joint(20, starts, s, root_budget=30)
+    assert not some.complete and some.states < full.states
+    got = [v for vs in some.verdicts.values() for _, v in vs]
+    assert Verdict.UNKNOWN in got and Verdict.HOLDS in got
+    for p, vs in some.verdicts.items():
+        for (prop, v), (_, w) in zip(vs, full.verdicts[p]):
+            assert v == Verdict.UNKNOWN or v == w, (p, prop)
