@@ -53,3 +53,25 @@ def start_from_args(args):
 def require(cond: bool, message: str) -> None:
     if not cond:
         raise InputError(message)
+
+
+def algorithm_names(text: str) -> list[str]:
+    """``--algorithm`` as a list: ``paper,repaired`` names two algorithms to check side by side.
+
+    A decision table's file name may hold a comma, so ``table:FILE`` is only ever the last name.
+    """
+    names, rest = [], text.strip()
+    while rest:
+        rest = rest.lstrip()
+        if rest.startswith("table:"):
+            names.append(rest)
+            break
+        head, sep, rest = rest.partition(",")
+        names.append(head.strip())
+        if sep and not rest:
+            names.append("")
+    if any(not n for n in names) or not names:
+        raise InputError(f"--algorithm takes NAME or NAME,NAME,... with no empty name, got '{text}'")
+    if len(set(names)) != len(names):
+        raise InputError(f"--algorithm names an algorithm twice: '{text}'")
+    return names

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Mapping
 
-from model.algorithms import circle, line
+from model.algorithms import circle, line, repaired
 from model.algorithms.frame import (
     CircleView, Decision, SegmentView, circle_to_world, circle_view, segment_to_world, segment_view,
 )
@@ -26,7 +26,9 @@ ALGORITHMS: Mapping[str, tuple[str | None, str]] = MappingProxyType({
     "bug-no-free-path": ("no_free_path", "planted bug: candidates ignore the free-path check"),
     "bug-longer-arc": ("longer_arc", "planted bug: a robot checks the shorter arc for a free path, then travels the longer one"),
     "bug-orientation-tie": ("orientation_tie", "planted bug: the extremal robot and ties between candidates are chosen by the clockwise view of the robot's own frame instead of the view, so the two orientations can disagree"),
+    "repaired": (None, "a repaired MinSumUniformCircleFormation (model/algorithms/repaired.py, docs/repaired-algorithm.md); 1dMinSumL on the segment"),
 })
+REPAIRED = "repaired"  # not the paper's text, so it takes none of the options that read that text
 
 
 @dataclass(frozen=True)
@@ -47,12 +49,15 @@ class Algorithm:
     def decide_circle(self, v: CircleView) -> Decision | None:
         if self.table is not None:
             return self.table.decide(v)
+        if self.name == REPAIRED:
+            return repaired.decide(v)
         return circle.decide(v, self.options, self.variant)
 
     def decide_segment(self, v: SegmentView) -> Decision | None:
         if self.table is not None:
             raise InputError("a decision table is an algorithm for the circle, not the segment")
-        return line.decide(v, self.options, self.variant)
+        # the repaired algorithm keeps no options; on the segment it is 1dMinSumL as the defaults read it
+        return line.decide(v, resolve_options(self.options), self.variant)
 
     def look_circle(self, ring: Ring, i: int, orientation: int) -> Decision | None:
         """Robot i's decision in world coordinates, its frame oriented by ``orientation``."""
@@ -71,6 +76,10 @@ def get_algorithm(name: str, options: Mapping[str, str] | None = None) -> Algori
         if resolve_options(options) != resolve_options():
             raise InputError("a decision table has no interpretation options (--option applies to the paper's algorithms)")
         return Algorithm(name, (), load_table(name[len(TABLE_PREFIX):]))
+    if name == REPAIRED:
+        if resolve_options(options) != resolve_options():
+            raise InputError("the repaired algorithm has no interpretation options (--option applies to the paper's algorithms)")
+        return Algorithm(name)
     if name not in ALGORITHMS:
         raise InputError(f"unknown algorithm '{name}' (known: {', '.join(ALGORITHMS)}, or {TABLE_PREFIX}FILE)")
     return Algorithm(name, tuple(sorted(resolve_options(options).items())))
