@@ -70,6 +70,15 @@ _WORDS = {
 WORDS = tuple(r.word for r in _WORDS.values())
 
 
+class Solvability(enum.StrEnum):
+    """What ``verify synthesize`` decides about a set of starts: some algorithm solves them all
+    (SOLVABLE, with the algorithm), none does (UNSOLVABLE, with a certificate), or a budget ran out."""
+
+    SOLVABLE = "SOLVABLE"
+    UNSOLVABLE = "UNSOLVABLE"
+    UNKNOWN = "UNKNOWN"
+
+
 def combine(verdicts: Iterable[Verdict]) -> Verdict:
     """REFUTED if any is, else UNKNOWN if any is or there are none, else HOLDS."""
     vs = list(verdicts)

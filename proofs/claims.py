@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from fractions import Fraction
-from itertools import permutations
+from itertools import combinations, permutations
 from typing import Callable
 
 import z3
@@ -20,7 +20,7 @@ from model.costs import anchored_cost
 from model.symmetry import mirror_index, robots_on_line, rotation_classes
 from proofs import recheck as rc
 from proofs.registry import BY_ID, Z3_IDS
-from proofs.encoding import (HALF, AnchoredRoutes, Bijection, Move, assignment_start, exists_optimal, in_grid, not_optimal,
+from proofs.encoding import (HALF, AnchoredRoutes, AssignmentStart, Bijection, Move, exists_optimal, in_grid, not_optimal,
                              num, plan_misses, start, value)
 
 
@@ -42,13 +42,17 @@ class Query:
     params: dict = field(default_factory=dict)  # solver parameters (z3.Solver.set)
 
 
-# Z3's older arithmetic solver decides the configuration claims (views, classes, one move) about a
-# quarter faster than the default one at n = 5, 6; the assignment claims are faster with the default.
-CONFIG_PARAMS = {"arith.solver": 2}
+# Z3's older arithmetic solver decides the one-move claims about as fast as the default one at n = 8
+# (l-8 in 35 s instead of 55 s) and was a quarter faster on every configuration claim at n = 5, 6;
+# on the static symmetry claims at n = 8 it was up to 50 times slower (lemma-8, thm-main:I3:premise: 42 s
+# instead of under 3 s), so those use the default.
+MOVE_PARAMS = {"arith.solver": 2}
 
 
-def single(assertions, extract, recheck, premise=None) -> "Query":
-    return Query([assertions], lambda case, m: extract(m), recheck, premise, params=dict(CONFIG_PARAMS))
+def single(assertions, extract, recheck, premise=None, params=None, split=()) -> "Query":
+    """One case, or one per assertion of ``split`` (a disjunction that loses nothing, see _symmetric_start)."""
+    cases = [assertions + [w] for w in split] if split else [assertions]
+    return Query(cases, lambda case, m: extract(m), recheck, premise, params=dict(params or {}))
 
 
 QUERIES: dict[str, Callable[[int], Query]] = {}
@@ -70,10 +74,50 @@ def _xs(S, m):
 
 # --- Results r-02, r-2: assignments over all rotations and all bijections ----------
 #
-# Normalisation (encoding.assignment_start): the polygon is {s/n} and robot 0
+# Normalisation (encoding.AssignmentStart): the polygon is {s/n} and robot 0
 # goes to vertex 0; the robots' positions are free.  The other n-1 targets
 # are a Python permutation, one query per permutation ((n-1)! cases); the
 # negation is their disjunction (mirror images identified, see _perms).
+#
+# r-2:value (and r-02:exists, the same query) needs none of these cases.  Its
+# negation "some rotation and bijection cost < D*" is equivalent to the
+# disjunction of the _line_cases below, by three elementary steps:
+#
+# 1. Rotation.  For a fixed bijection the cost f(theta) = sum_j d_arc(theta +
+#    s_j/n - x_j) is continuous, 1-periodic and piecewise linear; its slope
+#    rises by 2 where a robot sits on its vertex and falls by 2 where one is
+#    antipodal to it, and changes nowhere else.  At a minimum the slope cannot
+#    fall, so following the minimal level to where the slope first changes
+#    (anywhere, if f is constant) reaches a minimum with some robot on its
+#    vertex.  Relabelled and rotated (D* is invariant): robot 0 at 0, the
+#    polygon {s/n}, and some bijection (not necessarily fixing robot 0) costs
+#    < D*.
+# 2. The line.  Take an optimal bijection for these positions and give each
+#    robot its target unwrapped to within 1/2 of it (x_j in [0, 1), so the
+#    target is s/n + w, w in {-1, 0, 1}: w = -1 needs 2s >= n, w = 1 needs
+#    2s < n).  On the line the order-keeping matching of the sorted robots to
+#    the sorted unwrapped targets costs no more (the uncrossing argument of
+#    Result r-1), and its circle cost is at most its line cost.
+# 3. No robot is carried past 0 counter-clockwise while another is carried
+#    past it clockwise: their paths would overlap near 0 in opposite
+#    directions, and exchanging their vertices would make the optimum cheaper.
+#
+# So the negation holds iff for some set W of vertices carried once around
+# (all with w = -1 or all with w = +1) the sorted line matching costs < D*;
+# conversely such a matching is a bijection whose circle cost is below D*.
+# That is 2^ceil(n/2) + 2^floor(n/2) - 1 cases instead of (n-1)!/2.
+#
+# r-02 reads "optimal" as cost <= D*, the optimum by r-2:value.  Given
+# r-2:value, an optimal assignment that fixes no robot sits at a minimum of
+# f where f has no kink, so f is stationary there (encoding.AssignmentStart's
+# ``flat``): an even number of robots, half of them moving away as the
+# polygon turns.  r-02's query is therefore the per-permutation cases with
+# ``flat`` (none for odd n) followed by r-2:value's cases: unsat proves both
+# (hence the old negation unsat), a model of a permutation case is a model of
+# the old negation, and a model of an r-2:value case is no r-02 witness and
+# fails the re-check (UNKNOWN: the reading "optimal = cost <= D*" itself fails).
+# (The identity, the first permutation, is where Z3 found the witnesses at
+# n = 4, 6 and 8, so r-02's own cases come first.)
 
 
 def _perms(n):
@@ -93,11 +137,13 @@ def _perms(n):
 
 
 def _assignment_cases(n, body):
-    """One case per bijection; ``body(S, cost, fixed, perm)`` -> extra assertions or None (case impossible)."""
+    """One case per bijection; ``body(S, cost, fixed, perm, flat)`` -> extra assertions or None (case impossible)."""
     cases, meta = [], []
+    A = AssignmentStart(n)
+    S = A.config
     for perm in _perms(n):
-        S, cons, cost, fixed = assignment_start(n, perm)
-        extra = body(S, cost, fixed, perm)
+        cons, cost, fixed, flat = A.case(perm)
+        extra = body(S, cost, fixed, perm, flat)
         if extra is not None:
             cases.append(cons + extra)
             meta.append((S, perm))
@@ -117,12 +163,43 @@ def _assignment_values(meta):
     return extract
 
 
+def _line_cases(n):
+    """(targets, perm) per set of vertices carried once around (step 2 above): robot j -> targets[j] on the line,
+    which is vertex perm[j]."""
+    out = []
+    for side, w in (([s for s in range(n) if 2 * s >= n], -1), ([s for s in range(n) if 2 * s < n], 1)):
+        for k in range(0 if w < 0 else 1, len(side) + 1):
+            for carried in combinations(side, k):
+                pts = sorted((Fraction(s, n) + (w if s in carried else 0), s) for s in range(n))
+                out.append(([t for t, _ in pts], [s for _, s in pts]))
+    return out
+
+
+def _value_query(n, first=None):
+    """r-2:value's cases; ``first`` = (cases, extract) put before them (r-02)."""
+    S, cons = start(n)
+    line = _line_cases(n)
+    cases = [cons + [z3.Sum([_absv(x - num(t)) for x, t in zip(S.p, targets)]) < d for d in S.D]
+             for targets, _ in line]
+    before, before_extract = first or ([], None)
+
+    def extract(case, m):
+        if case < len(before):
+            return before_extract(case, m)
+        return {"x": _xs(S, m), "theta": Fraction(0), "perm": line[case - len(before)][1]}
+    return before + cases, extract
+
+
+def _r02_cases(n):
+    cases, meta = ([], []) if n % 2 else _assignment_cases(n, lambda S, cost, fixed, perm, flat: (
+        [cost <= d for d in S.D] + [z3.Not(f) for f in fixed] + [flat]))
+    return _value_query(n, (cases, _assignment_values(meta)))
+
+
 @encodes("r-02")
 def r02(n):
-    def body(S, cost, fixed, perm):
-        return [cost <= d for d in S.D] + [z3.Not(f) for f in fixed]
-    cases, meta = _assignment_cases(n, body)
-    return Query(cases, _assignment_values(meta), lambda n_, v: rc.check_optimal_assignment(n_, v, "fixes"))
+    cases, extract = _r02_cases(n)
+    return Query(cases, extract, lambda n_, v: rc.check_optimal_assignment(n_, v, "fixes"))
 
 
 @dataclass(frozen=True)
@@ -139,20 +216,18 @@ class Joint:
 
 
 def _r02_and_value(n):
-    """r-02 or r-2:value fails: cost <= every D_i, and no robot fixed or cost < every D_i."""
-    def body(S, cost, fixed, perm):
-        return [cost <= d for d in S.D] + [z3.Or(z3.And([z3.Not(f) for f in fixed]), z3.And([cost < d for d in S.D]))]
-    cases, meta = _assignment_cases(n, body)
-    return Query(cases, _assignment_values(meta), lambda n_, v: (None, "a joint query has no witness", ""))
+    """r-02 or r-2:value fails: r-02's own query, which contains r-2:value's cases (after r-02's own)."""
+    cases, extract = _r02_cases(n)
+    return Query(cases, extract, lambda n_, v: (None, "a joint query has no witness", ""))
 
 
-# r-02 and r-2:value share their cases and most of their search: one query costs about as much as either.
+# r-02's query contains r-2:value's: one joint query costs as much as r-02 alone.
 JOINTS: dict[str, Joint] = {"r-02+r-2:value": Joint("r-02+r-2:value", ("r-02", "r-2:value"), _r02_and_value)}
 
 
 @encodes("r-2")
 def r2(n):
-    def body(S, cost, fixed, perm):
+    def body(S, cost, fixed, perm, flat):
         extra = [cost <= d for d in S.D]
         if perm == tuple(range(n)):
             extra += [z3.Not(f) for f in fixed]
@@ -163,8 +238,8 @@ def r2(n):
 
 @encodes("r-2:value")
 def r2_value(n):
-    cases, meta = _assignment_cases(n, lambda S, cost, fixed, perm: [cost < d for d in S.D])
-    return Query(cases, _assignment_values(meta), lambda n_, v: rc.check_cheaper(n_, v, "anchored"))
+    cases, extract = _value_query(n)
+    return Query(cases, extract, lambda n_, v: rc.check_cheaper(n_, v, "anchored"))
 
 
 # --- static symmetry lemmas --------------------------------------------------------
@@ -179,9 +254,39 @@ def _static(S, test, extra=None):
     return extract, (lambda n_, v: rc.check_class(n_, v, test))
 
 
+def _primes(n):
+    return [p for p in range(2, n + 1) if n % p == 0 and all(p % q for q in range(2, p))]
+
+
+def _symmetric_start(n, kind):
+    """``start(n)`` and a disjunction, as a list of cases, that loses no configuration of the claims that use it.
+
+    ``"line"`` (the configuration has a line of symmetry): relabelling the
+    robots cyclically by r, and rotating the new robot 0 to 0, turns
+    reflection type k into k - 2r and changes no notion these claims use
+    (each claim is a property of the configuration, not of its labels), so
+    some line has type 0, or type 1 when n is even and k odd.
+    ``"rotation"`` (it has a rotational symmetry): the rotations form a
+    subgroup of Z_n, which then has an element of some prime order p, the
+    rotation by n/p positions -- a consequence, so nothing is lost even where
+    robot 0 is already chosen.
+    Either hands Z3 the symmetry as equalities of gaps: at n = 8, thm-main:I2:premise
+    and lem:rot-invariance:pending timed out without them, and thm-main:I3:premise
+    with the two line types as one disjunction.
+    """
+    S, cons = start(n)
+    if kind == "line":
+        return S, cons, [S.refl(0), S.refl(1)] if n % 2 == 0 else [S.refl(0)]
+    return S, cons, [S.rot(n // p) for p in _primes(n)]
+
+
+def _prime_rotation(S):
+    return z3.Or([S.rot(S.n // p) for p in _primes(S.n)])
+
+
 @encodes("l-5")
 def l5(n):
-    S, cons = start(n)
+    S, cons, wlog = _symmetric_start(n, "line")
     bad = z3.Or([z3.And(S.refl(k), z3.Or([S.D[i] != S.D[(k - i) % n] for i in range(n)])) for k in range(n)])
 
     def test(ring, c):
@@ -190,12 +295,12 @@ def l5(n):
         bad_i = [i for i in range(n) if anchored_cost(ring, i) != anchored_cost(ring, mirror_index(ring, c.reflections[0], i))]
         return f"robots {bad_i} and their mirror images have different anchored costs" if bad_i else None
 
-    return single(cons + [S.lines == 1, bad], *_static(S, test), cons + [S.lines == 1])
+    return single(cons + [S.lines == 1, bad], *_static(S, test), cons + [S.lines == 1], split=wlog)
 
 
 @encodes("l-6")
 def l6(n):
-    S, cons = start(n)
+    S, cons, wlog = _symmetric_start(n, "line")
     bad = z3.Or([z3.And(S.refl(k), S.unique_ext(f)) for k in range(n) for f in range(n) if not S.on_line(f, k)])
     premise = cons + [S.lines == 1, z3.Or([S.unique_ext(f) for f in range(n)])]
 
@@ -204,11 +309,11 @@ def l6(n):
             return "the unique extremal robot is off the line"
         return None
 
-    return single(cons + [S.lines == 1, bad], *_static(S, test), premise)
+    return single(cons + [S.lines == 1, bad], *_static(S, test), premise, split=wlog)
 
 
 def _two_on_los(n, strong):
-    S, cons = start(n)
+    S, cons, wlog = _symmetric_start(n, "line")
     parts, two = [], []
     for k in range(n):
         on = [i for i in range(n) if S.on_line(i, k)]
@@ -234,7 +339,8 @@ def _two_on_los(n, strong):
             return f"both are extremal, but there are {len(c.optimal_polygons)} optimal polygons"
         return None
 
-    return single(cons + [S.classes["I2"], z3.Or(parts)], *_static(S, test), cons + [S.classes["I2"], z3.Or(two)])
+    return single(cons + [S.classes["I2"], z3.Or(parts)], *_static(S, test), cons + [S.classes["I2"], z3.Or(two)],
+                  split=wlog)
 
 
 @encodes("obs-two-on-los")
@@ -249,17 +355,18 @@ def obs_two_on_los_weak(n):
 
 @encodes("obs-multi-los")
 def obs_multi_los(n):
-    S, cons = start(n)
+    S, cons, wlog = _symmetric_start(n, "line")
 
     def test(ring, c):
         return "an I5 start that is not uniform" if c.cls == "I5" and not c.uniform else None
 
-    return single(cons + [S.classes["I5"], z3.Not(S.uniform)], *_static(S, test), cons + [S.classes["I5"]])
+    return single(cons + [S.classes["I5"], z3.Not(S.uniform)], *_static(S, test), cons + [S.classes["I5"]],
+                  split=wlog)
 
 
 @encodes("lemma-extremal-rot")
 def lemma_extremal_rot(n):
-    S, cons = start(n)
+    S, cons, wlog = _symmetric_start(n, "rotation")
     bad = z3.Or([z3.And(S.ext(a), S.ext(b), z3.Not(S.rot(b - a))) for a in range(n) for b in range(a + 1, n)])
 
     def test(ring, c):
@@ -268,18 +375,18 @@ def lemma_extremal_rot(n):
         classes = [cl for cl in rotation_classes(ring) if set(cl) & set(c.extremal)]
         return f"extremal robots in {len(classes)} rotational classes" if len(classes) > 1 else None
 
-    return single(cons + [S.classes["I4"], bad], *_static(S, test), cons + [S.classes["I4"]])
+    return single(cons + [S.classes["I4"], bad], *_static(S, test), cons + [S.classes["I4"]], split=wlog)
 
 
 @encodes("obs-rot-no-unique")
 def obs_rot_no_unique(n):
-    S, cons = start(n)
+    S, cons, wlog = _symmetric_start(n, "rotation")
 
     def test(ring, c):
         return "an I4 start with a single extremal robot" if c.cls == "I4" and len(c.extremal) == 1 else None
 
     return single(cons + [S.classes["I4"], z3.Or([S.unique_ext(e) for e in range(n)])], *_static(S, test),
-                  cons + [S.classes["I4"]])
+                  cons + [S.classes["I4"]], split=wlog)
 
 
 def _invariant_optimal(S):
@@ -292,7 +399,7 @@ def _invariant_optimal(S):
 
 @encodes("lemma-8")
 def lemma8(n):
-    S, cons = start(n)
+    S, cons, wlog = _symmetric_start(n, "line")
     theta, inv = _invariant_optimal(S)
     empty = z3.Or([S.refl(k) for k in range(n) if not any(S.on_line(i, k) for i in range(n))])
 
@@ -302,12 +409,12 @@ def lemma8(n):
         return None
 
     return single(cons + [S.lines == 1, empty, inv], *_static(S, test, {"theta": theta}),
-                  cons + [S.lines == 1, empty])
+                  cons + [S.lines == 1, empty], split=wlog)
 
 
 def _unsolvable(cls):
     def build(n):
-        S, cons = start(n)
+        S, cons, wlog = _symmetric_start(n, "line")  # I3 and I6 have a line of symmetry
         theta, inv = _invariant_optimal(S)
 
         def test(ring, c):
@@ -316,13 +423,15 @@ def _unsolvable(cls):
                         f"symmetry group: the symmetric-execution argument does not apply")
             return None
 
-        return single(cons + [S.classes[cls], inv], *_static(S, test, {"theta": theta}), cons + [S.classes[cls]])
+        return single(cons + [S.classes[cls], inv], *_static(S, test, {"theta": theta}), cons + [S.classes[cls]],
+                      split=wlog)
     return build
 
 
 def _solvable(cls):
     def build(n, order_only=True):
-        S, cons = start(n)
+        kind = {"I1": None, "I4": "rotation"}.get(cls, "line")  # I2 and I5 have a line of symmetry
+        S, cons, wlog = _symmetric_start(n, kind) if kind else (*start(n), ())
         if cls in ("I1", "I4"):  # no reflection: instantiate at the n-gons through robots
             cands = [(z3.BoolVal(True), S.p[i], 0, 1) for i in range(n)]
         else:  # the reflection of type k present leaves exactly these two n-gons invariant
@@ -335,7 +444,7 @@ def _solvable(cls):
             return f"an {cls} start with no optimal polygon invariant under its symmetry group" if (
                 c.cls == cls and not c.invariant_optimal_polygons) else None
 
-        q = single(cons + [S.classes[cls]] + none, *_static(S, test), cons + [S.classes[cls]])
+        q = single(cons + [S.classes[cls]] + none, *_static(S, test), cons + [S.classes[cls]], split=wlog)
         if order_only:
             q.fallback = lambda: build(n, False)
         return q
@@ -343,22 +452,17 @@ def _solvable(cls):
 
 
 for _c in ("I3", "I6"):
-    encodes(f"thm-main:{_c}")(_unsolvable(_c))
+    encodes(f"thm-main:{_c}:premise")(_unsolvable(_c))
 for _c in ("I1", "I2", "I4", "I5"):
-    encodes(f"thm-main:{_c}")(_solvable(_c))
+    encodes(f"thm-main:{_c}:premise")(_solvable(_c))
 
 
 # --- the segment (Section 3) -------------------------------------------------------
 
 
-def _segment_vars(n, sorted_=True):
+def _segment_vars(n):
     y = [z3.Real(f"y{j}") for j in range(n)]
-    cons = [y[0] >= 0, y[n - 1] <= 1] if sorted_ else [z3.And(v >= 0, v <= 1) for v in y]
-    if sorted_:
-        cons += [y[j] < y[j + 1] for j in range(n - 1)]
-    else:
-        cons.append(z3.Distinct(y))
-    return y, cons
+    return y, [y[0] >= 0, y[n - 1] <= 1] + [y[j] < y[j + 1] for j in range(n - 1)]
 
 
 def _absv(e):
@@ -367,21 +471,31 @@ def _absv(e):
 
 @encodes("r-1")
 def r1(n):
+    """A bijection (a Boolean matrix) cheaper than the order-keeping one, whose inverted pairs all cost less crossed.
+
+    The last part adds nothing: if some bijection is cheaper than the identity,
+    so is a cheapest one with the fewest inversions, and exchanging the
+    vertices of an inverted pair of it removes an inversion, so the exchange
+    costs strictly more.  It makes the query one search instead of n!/2
+    (20,160 at n = 8): a crossed pair cheaper than uncrossed is impossible on
+    a line, so every inverted pair is ruled out by itself.
+    """
     y, cons = _segment_vars(n)
     t = [Fraction(2 * s + 1, 2 * n) for s in range(n)]
     dist = [[_absv(y[j] - t[s]) for s in range(n)] for j in range(n)]
-    ident = z3.Sum([dist[j][j] for j in range(n)])
-    cases = []
-    for perm in permutations(range(n)):
-        mirror = tuple(n - 1 - perm[n - 1 - j] for j in range(n))
-        if perm != tuple(range(n)) and perm <= mirror:
-            cases.append(cons + [z3.Sum([dist[j][perm[j]] for j in range(n)]) < ident])
-    return Query(cases, lambda case, m: {"y": [value(m, v) for v in y]}, lambda n_, v: rc.check_segment(n_, v, "r-1"))
+    B = Bijection(n, "pi")
+    crossed = [z3.Implies(z3.And(B.b[j][c], B.b[l][d]), dist[j][c] + dist[l][d] < dist[j][d] + dist[l][c])
+               for j in range(n) for l in range(j + 1, n) for c in range(n) for d in range(c)]
+    cheaper = B.cost(dist) < z3.Sum([dist[j][j] for j in range(n)])
+    return Query([cons + B.constraints() + [cheaper] + crossed], lambda case, m: {"y": [value(m, v) for v in y]},
+                 lambda n_, v: rc.check_segment(n_, v, "r-1"))
 
 
 @encodes("obs-endpoint-invariant")
 def obs_endpoint(n):
-    y, cons = _segment_vars(n, sorted_=False)
+    # The ranks are counted from the positions, not the labels, so the negation is invariant under relabelling
+    # the robots: sorted positions lose nothing, and let the order decide every comparison (unsorted, n = 8 timed out).
+    y, cons = _segment_vars(n)
     bad = []
     for j in range(n):
         ra = 1 + z3.Sum([z3.If(y[l] < y[j], 1, 0) for l in range(n) if l != j])
@@ -415,7 +529,8 @@ def _dynamic(n, start_cond, movers_of, routine, exclude_ext=False, arrive=False,
     def extract(m):
         return {"x": _xs(S, m), "movers": M.extract(m)}
 
-    return single(premise + [violation], extract, lambda n_, v: rc.check_move(n_, v, routine, kind), premise)
+    return single(premise + [violation], extract, lambda n_, v: rc.check_move(n_, v, routine, kind), premise,
+                  MOVE_PARAMS)
 
 
 def _one_mover(S):
@@ -455,7 +570,7 @@ def _rot_class(pending):
 _I1U = lambda S: [S.classes["I1"], S.unique_ext(0)]
 _I1M = lambda S: [S.classes["I1"], S.several_ext(), S.min_view_ext(0)]
 _I2 = lambda S: [S.lines == 1, S.refl(0), S.ext(0)]
-_I4 = lambda S: [S.classes["I4"], S.min_view_ext(0)]
+_I4 = lambda S: [S.classes["I4"], _prime_rotation(S), S.min_view_ext(0)]  # see _symmetric_start
 
 
 @encodes("l-3")

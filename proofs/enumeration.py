@@ -201,7 +201,7 @@ def lemma8(c: Classification):
 
 
 def no_invariant_optimal_polygon(c: Classification):
-    """thm-main:I3, thm-main:I6: the start has no optimal polygon invariant under its symmetries."""
+    """thm-main:I3:premise, thm-main:I6:premise: the start has no optimal polygon invariant under its symmetries."""
     if c.invariant_optimal_polygons:
         return {"text": f"an {c.cls} start with an optimal polygon invariant under its symmetries",
                 "polygon": list(c.invariant_optimal_polygons[0])}
@@ -209,7 +209,7 @@ def no_invariant_optimal_polygon(c: Classification):
 
 
 def invariant_optimal_polygon(c: Classification):
-    """thm-main:I1, I2, I4, I5: some optimal polygon is invariant under the start's symmetries."""
+    """thm-main:I1:premise, I2, I4, I5 (premises): some optimal polygon is invariant under the start's symmetries."""
     if not c.invariant_optimal_polygons:
         return {"text": f"an {c.cls} start with no optimal polygon invariant under its symmetries"}
     return None
@@ -284,12 +284,12 @@ CHECKS = {
     "lemma-extremal-rot": lemma_extremal_rot,
     "obs-rot-no-unique": obs_rot_no_unique,
     "lemma-8": lemma8,
-    "thm-main:I3": no_invariant_optimal_polygon,
-    "thm-main:I6": no_invariant_optimal_polygon,
-    "thm-main:I1": invariant_optimal_polygon,
-    "thm-main:I2": invariant_optimal_polygon,
-    "thm-main:I4": invariant_optimal_polygon,
-    "thm-main:I5": invariant_optimal_polygon,
+    "thm-main:I3:premise": no_invariant_optimal_polygon,
+    "thm-main:I6:premise": no_invariant_optimal_polygon,
+    "thm-main:I1:premise": invariant_optimal_polygon,
+    "thm-main:I2:premise": invariant_optimal_polygon,
+    "thm-main:I4:premise": invariant_optimal_polygon,
+    "thm-main:I5:premise": invariant_optimal_polygon,
     "r-1": r1,
     "obs-endpoint-invariant": obs_endpoint,
 }

@@ -26,7 +26,7 @@ from typing import Callable
 
 from model.classes import Classification
 from model.symmetry import robots_on_line
-from proofs.verdict import ENUMERATION, EXPLORATION, Z3
+from proofs.verdict import ENUMERATION, EXPLORATION, SYNTHESIS, Z3
 from scheduler_explorer.properties import PROPERTY_NAMES
 
 ALL_PROPS = ("collision_free", "min_sum", "terminates", "reaches_optimum")
@@ -58,12 +58,17 @@ class Claim:
     properties: tuple[str, ...] = ()  # explorer properties that must hold on them
     z3: Z3Query | None = None
     narrower: tuple[tuple[str, str], ...] = ()  # (method, what it checks instead of the claim)
-    parts: tuple[str, ...] = ()  # claims whose enumerations also decide this one (thm-main)
+    parts: tuple[str, ...] = ()  # claims whose verdicts also decide this one (thm-main's impossibility half)
     ledger: bool = True  # False: a further reading that only ``verify prove`` decides
+    # ``verify synthesize`` decides it (``verify check --solvability``): the starts of these classes are all
+    # solvable, or with ``impossible`` all unsolvable, by any algorithm (on the tick grid)
+    synthesis: tuple[str, ...] = ()
+    impossible: bool = False
 
     @property
     def methods(self) -> tuple[str, ...]:
-        return tuple(m for m, on in ((ENUMERATION, self.enumeration), (EXPLORATION, self.classes), (Z3, self.z3)) if on)
+        return tuple(m for m, on in ((ENUMERATION, self.enumeration), (EXPLORATION, self.classes), (Z3, self.z3),
+                                     (SYNTHESIS, self.synthesis)) if on)
 
     @property
     def z3_query(self) -> str | None:
@@ -112,7 +117,7 @@ _TARGETS_ONLY = ((EXPLORATION, "target_invariance only: every committed destinat
 
 
 def _unsolvable(cls: str) -> Claim:
-    return Claim(f"thm-main:{cls}", f"every {cls} start is unsolvable (no symmetric optimal polygon)", "circle",
+    return Claim(f"thm-main:{cls}:premise", f"premise of the {cls} impossibility: no {cls} start has a symmetric optimal polygon", "circle",
                  _in(cls), z3=Z3Query(
                      f"Every {cls} start has no optimal n-gon invariant under its symmetry group (so Lemma "
                      f"lemma-8's argument makes it unsolvable).", "theta free real; optimal = some bijection costs <= D*.",
@@ -120,17 +125,27 @@ def _unsolvable(cls: str) -> Claim:
 
 
 def _solvable(cls: str) -> Claim:
-    return Claim(f"thm-main:{cls}", f"every {cls} start has a symmetric optimal polygon", "circle", _in(cls),
+    return Claim(f"thm-main:{cls}:premise", f"premise: every {cls} start has a symmetric optimal polygon", "circle", _in(cls),
                  z3=Z3Query(f"Every {cls} start has an optimal n-gon invariant under its symmetry group.", _SOLV_SCOPE,
                             rank={"I1": 8, "I2": 5, "I4": 11, "I5": 7}[cls]))
+
+
+def _solvability(cls: str) -> Claim:
+    if cls in ("I3", "I6"):
+        return Claim(f"solvable:{cls}", f"every {cls} start is unsolvable: no algorithm solves it (on the tick grid)",
+                     synthesis=(cls,), impossible=True)
+    return Claim(f"solvable:{cls}", f"every {cls} start is solvable by some algorithm (on the tick grid)",
+                 synthesis=(cls,))
 
 
 CLAIMS: tuple[Claim, ...] = (
     Claim("r-02", "every optimal assignment leaves some robot where it is", "circle", z3=Z3Query(
         "Every assignment of cost D* (the global optimum) fixes at least one robot.",
         "Literal reading. Rotation and bijection free (one case per bijection). 'Optimal' is encoded as cost <= "
-        "min_i D_i, the global optimum by r-2:value (proved separately for the same n); witnesses are re-checked "
-        "against D* and a tick-grid brute force in model/.", rank=2)),
+        "min_i D_i, the global optimum by r-2:value (proved separately for the same n); so such an assignment that "
+        "fixes no robot is one where the cost is stationary as the polygon turns (none for odd n), and the query "
+        "adds that and r-2:value's own cases (proofs.claims says why this is the same negation); witnesses are "
+        "re-checked against D* and a tick-grid brute force in model/.", rank=2)),
     Claim("r-02:exists", "some optimal assignment leaves a robot where it is (D* = min_i D_r_i)", "circle", z3=Z3Query(
         "Some optimal assignment fixes a robot, read (as the brief does) as: the optimum over all rotations and all "
         "bijections equals min_i D_i.",
@@ -144,7 +159,9 @@ CLAIMS: tuple[Claim, ...] = (
         "on its vertex.", rank=9)),
     Claim("r-2:value", "the optimum equals the best of the n anchored assignments", "circle", z3=Z3Query(
         "The global optimum (all rotations, all bijections) equals D* = min_i D_i.",
-        "Exact: rotation and bijection free.", rank=1)),
+        "Exact: rotation and bijection free. Decided by 2^ceil(n/2) + 2^floor(n/2) - 1 cases, one per set of "
+        "vertices carried once around the circle: a robot at 0 on its vertex (a rotation argument) and the matching "
+        "unwrapped to the line (proofs.claims gives the argument that this is the same negation).", rank=1)),
     Claim("l-5", "a robot and its mirror image have equal anchored cost", "circle", _one_line, z3=Z3Query(
         "With a single line of symmetry, D_{r_i} = D_{mu_L(r_i)} for every robot.", "Exact.")),
     Claim("l-6", "one line of symmetry + unique optimum: the extremal robot is on the line", "circle",
@@ -177,6 +194,8 @@ CLAIMS: tuple[Claim, ...] = (
     _solvable("I2"),
     _solvable("I4"),
     _solvable("I5"),
+    # the impossibility itself, next to its premise rows; in the ledger with --solvability only
+    *(_solvability(c) for c in ("I1'", "I1''", "I2", "I3", "I4", "I5", "I6")),
     Claim("l-3", "I1, unique optimum: the fixed polygon stays fixed while the candidate moves",
           classes=("I1'",), properties=("target_invariance",), narrower=_TARGETS_ONLY, z3=Z3Query(
               "I1 with |E'| = 1 (AsymU1dMinSumC): after the selected candidate moves any 0 < a <= d toward its "
@@ -213,16 +232,18 @@ CLAIMS: tuple[Claim, ...] = (
     Claim("l-9", "I4 is solved (by RotSymM1dMinSumC)", classes=("I4",), properties=ALL_PROPS),
     Claim("lem-correct-rotsym", "RotSymM1dMinSumC: collision-free, optimal, terminating on I4",
           classes=("I4",), properties=ALL_PROPS),
-    # thm-main also needs the unsolvable classes to be unsolvable: the enumerations of its I3 and I6 parts.
+    # thm-main also needs the unsolvable classes to be unsolvable: its parts solvable:I3 and solvable:I6, which
+    # synthesis decides (a premise row says only whether the paper's argument applies).
     Claim("thm-main", "solvable exactly outside I3 and I6 (the algorithm solves I1, I2, I4, I5)",
-          classes=("I1'", "I1''", "I2", "I4", "I5"), properties=ALL_PROPS, parts=("thm-main:I3", "thm-main:I6")),
+          classes=("I1'", "I1''", "I2", "I4", "I5"), properties=ALL_PROPS, parts=("solvable:I3", "solvable:I6")),
     Claim("r-1", "segment: the order-preserving assignment to (2i-1)m/(2n) is optimal", "segment", z3=Z3Query(
         "On [0, 1] the order-preserving assignment to (2i-1)/(2n) is optimal among all bijections.",
-        "Distinct positions; one case per non-identity bijection (a bijection and its mirror image under "
-        "y -> 1 - y are one case).", rank=15)),
+        "Distinct positions; all bijections at once (a Boolean matrix), restricted without loss to one with the "
+        "fewest inversions among the cheapest (proofs.claims says why).", rank=15)),
     Claim("obs-endpoint-invariant", "segment: the assignment does not depend on the endpoint", "segment", z3=Z3Query(
         "Ordering the robots from endpoint a or from endpoint b gives the same assignment.",
-        "Positions are distinct, unsorted reals; ranks are counted from each end.")),
+        "Positions are distinct reals, sorted without loss (ranks depend on positions, not labels); ranks are "
+        "counted from each end.")),
     Claim("l-1", "1dMinSumL: collision-free optimal placement on the segment",
           classes=("segment",), properties=("collision_free", "min_sum", "reaches_optimum")),
     Claim("l-2", "1dMinSumL terminates", classes=("segment",), properties=("terminates",)),
@@ -230,6 +251,8 @@ CLAIMS: tuple[Claim, ...] = (
 
 BY_ID: dict[str, Claim] = {c.id: c for c in CLAIMS}
 assert len(BY_ID) == len(CLAIMS), "a claim id is registered twice"
-LEDGER: tuple[Claim, ...] = tuple(c for c in CLAIMS if c.ledger)
+# ``verify check``'s rows; with --solvability also the rows synthesis decides (in registry order)
+LEDGER: tuple[Claim, ...] = tuple(c for c in CLAIMS if c.ledger and not c.synthesis)
 LEDGER_IDS = tuple(c.id for c in LEDGER)
+SOLVABILITY_LEDGER: tuple[Claim, ...] = tuple(c for c in CLAIMS if c.ledger)
 Z3_IDS = tuple(c.id for c in CLAIMS if c.z3 is not None)

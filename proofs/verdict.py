@@ -14,8 +14,10 @@ from typing import Any
 
 from model.verdicts import Verdict
 
-ENUMERATION, EXPLORATION, Z3 = "enumeration", "exploration", "z3"
-METHODS = (ENUMERATION, EXPLORATION, Z3)
+ENUMERATION, EXPLORATION, Z3, SYNTHESIS = "enumeration", "exploration", "z3", "synthesis"
+METHODS = (ENUMERATION, EXPLORATION, Z3, SYNTHESIS)
+# the methods whose ``examples`` are counterexample starts (positions), not witnesses to draw
+STARTS_AS_EXAMPLES = (EXPLORATION, SYNTHESIS)
 
 
 @dataclass(frozen=True)

@@ -151,6 +151,11 @@ class CachedOracle:
             self._choices.setdefault(canon, choices)
             self._dstar.setdefault(canon, dv)
 
+    def classes(self) -> tuple[tuple[int, ...], ...]:
+        """The canonical configurations whose decisions were asked for so far: what an exploration with
+        this oracle depended on (synthesis re-explores a start only when a decision among them changed)."""
+        return tuple(self._choices)
+
     def canonical(self, positions) -> tuple[int, ...]:
         """The canonical representative of the class of the sorted ``positions`` (what ``class_facts`` takes)."""
         return self._canon(tuple(positions))[0]

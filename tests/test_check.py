@@ -110,3 +110,53 @@ def test_progress_rates_count_from_the_start_of_each_sweep(monkeypatch):
     p("segment", 1, 1, R(6))  # 2 s after the circle ended: 3 states/s
     lines = err.getvalue().splitlines()
     assert "20 states, 10 states/s" in lines[0] and "6 states, 3 states/s" in lines[1]
+
+
+# --- several algorithms side by side ----------------------------------------------------------------
+
+
+def test_paper_and_repaired_side_by_side_at_n4(tmp_path):
+    rc, out, err = run("check", "--n", "4", "--no-proofs", "--algorithm", "paper,repaired", "--out", str(tmp_path), "--quiet")
+    assert rc == 1 and err == ""
+    lines = out.splitlines()
+    assert lines[0].endswith("; algorithms paper, repaired")
+    obs02 = next(line for line in lines if line.startswith("obs-02 "))
+    assert obs02.split()[1:4] == ["REFUTED", "(13)", "HOLDS"]
+    table = {line.split()[0]: line.split()[1:] for line in lines[lines.index(next(x for x in lines if x.startswith("class  "))) + 1:]
+             if line.split() and line.split()[0] in ("I1''", "I2", "I3", "I5", "I6", "all")}
+    # starts, solvable, on ticks, paper, repaired
+    assert table == {"I1''": ["44", "44", "44", "31", "44"], "I2": ["3", "3", "3", "3", "3"],
+                     "I3": ["21", "21", "9", "0", "8"], "I5": ["1", "1", "1", "1", "1"], "I6": ["3", "3", "1", "0", "0"],
+                     "all": ["72", "72", "58", "35", "56"]}
+    assert "14 start(s) with no invariant optimal polygon on ticks" in out and "paper 0, repaired 0" in out
+    md = (tmp_path / "report.md").read_text()
+    assert "## Starts solved, per class (paper vs repaired)" in md and "[repaired](repaired/report.md)" in md
+    report = json.loads((tmp_path / "report.json").read_text())
+    assert report["algorithms"] == ["paper", "repaired"]
+    assert [0, 1, 5, 6] in report["differences"]["repaired not paper"]
+    assert report["differences"]["paper not repaired"] == []
+    for name in ("paper", "repaired"):  # each algorithm's own full report
+        assert json.loads((tmp_path / name / "report.json").read_text())["algorithm"] == name
+
+
+def test_one_algorithm_keeps_its_ledger_when_named_alone(tmp_path):
+    # without Z3 a few rows are UNKNOWN (exit 1); the ledger is the one-algorithm ledger, with no options
+    rc, out, _ = run("check", "--n", "3", "--no-proofs", "--algorithm", "repaired", "--out", str(tmp_path), "--quiet")
+    assert rc == 1 and "; algorithm repaired\noptions: \n" in out and "algorithms" not in out
+
+
+@pytest.mark.parametrize("extra, message", [
+    (["--expect", "x.json"], "--expect takes the ledger of one algorithm"),
+    (["--junit", "x.xml"], "--junit takes the ledger of one algorithm"),
+    (["--option", "unsolvable=proceed"], "the repaired algorithm has no interpretation options"),
+])
+def test_side_by_side_refuses_what_belongs_to_one_algorithm(extra, message, tmp_path):
+    rc, out, err = run("check", "--n", "3", "--algorithm", "paper,repaired", *extra, "--out", str(tmp_path), "--quiet")
+    assert rc == 2 and out == "" and message in err
+
+
+@pytest.mark.parametrize("n", [3, pytest.param(4, marks=pytest.mark.slow)])  # n = 3..6 run in CI as well
+def test_the_repaired_algorithm_matches_its_pinned_verdicts(n, tmp_path):
+    exp = ROOT / "verify" / "expectations" / f"repaired-n{n}.json"
+    rc, _, err = run("check", "--n", str(n), "--algorithm", "repaired", "--out", str(tmp_path), "--quiet", "--expect", str(exp))
+    assert rc == 0, err

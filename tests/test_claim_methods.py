@@ -1,7 +1,7 @@
 """Every (claim, method) pair catches a counterexample planted where it is supposed to look (issue 16, item 2).
 
 The enumeration is fed starts that violate the claim -- real ones where the claim is false (r-02, r-2,
-lemma-8, thm-main:I3/I6 at n = 4 and 5), elsewhere a start whose classification or model function is
+lemma-8, thm-main:I3:premise, I6:premise at n = 4 and 5), elsewhere a start whose classification or model function is
 altered just enough to break the claim -- and each test also runs the unaltered start, which must pass:
 a check that flags everything would fail there.  The exploration is fed sweep results with one
 violated property.  Z3's refutations are pinned in tests/test_proofs.py.
@@ -30,10 +30,10 @@ from verify.ledger import LedgerRow, row_verdict
 I1U = Ring(12, (0, 1, 3))  # I1', n = 3
 I2 = Ring(12, (0, 1, 11))  # I2, n = 3: one line, through robot 0
 I2_TWO = Ring(16, (0, 1, 8, 15))  # I2, n = 4: the line meets robots 0 and 8
-I3 = Ring(16, (0, 1, 2, 3))  # I3: optimal polygons invariant, so lemma-8 and thm-main:I3 fail (Z3 agrees at n = 4)
+I3 = Ring(16, (0, 1, 2, 3))  # I3: optimal polygons invariant, so lemma-8 and thm-main:I3:premise fail (Z3 agrees at n = 4)
 I4 = Ring(24, (0, 1, 4, 12, 13, 16))  # I4, n = 6: gaps 1, 3, 8 twice, no reflection
 I5 = Ring(12, (0, 4, 8))  # I5, uniform
-I6 = Ring(16, (0, 1, 8, 9))  # I6: an invariant optimal polygon (thm-main:I6 fails, Z3 agrees at n = 4)
+I6 = Ring(16, (0, 1, 8, 9))  # I6: an invariant optimal polygon (thm-main:I6:premise fails, Z3 agrees at n = 4)
 R2_WITNESS = Ring(20, (0, 6, 8, 10, 12))  # Z3's r-2 witness at n = 5, scaled to the 20-tick grid of verify check
 
 
@@ -117,11 +117,11 @@ def test_i4_claims_catch_planted_extremal_sets():
 
 def test_lemma8_and_unsolvable_classes_catch_invariant_optimal_polygons():
     assert_caught("lemma-8", classify(I3))
-    assert_caught("thm-main:I3", classify(I3))
-    assert_caught("thm-main:I6", classify(I6))
+    assert_caught("thm-main:I3:premise", classify(I3))
+    assert_caught("thm-main:I6:premise", classify(I6))
 
 
-@pytest.mark.parametrize("cid, ring", [("thm-main:I1", I1U), ("thm-main:I2", I2), ("thm-main:I4", I4), ("thm-main:I5", I5)])
+@pytest.mark.parametrize("cid, ring", [("thm-main:I1:premise", I1U), ("thm-main:I2:premise", I2), ("thm-main:I4:premise", I4), ("thm-main:I5:premise", I5)])
 def test_solvable_classes_catch_a_start_without_invariant_optimal_polygon(cid, ring):
     c = classify(ring)
     assert_caught(cid, dataclasses.replace(c, invariant_optimal_polygons=()), honest=c)
@@ -167,8 +167,8 @@ def test_obs_endpoint_catches_differing_assignments(monkeypatch):
 
 def test_every_enumerated_claim_has_a_planted_test_above():
     tested = {"r-2", "r-02", "r-02:exists", "r-2:value", "l-5", "l-6", "obs-two-on-los", "obs-multi-los",
-              "lemma-extremal-rot", "obs-rot-no-unique", "lemma-8", "thm-main:I3", "thm-main:I6", "thm-main:I1",
-              "thm-main:I2", "thm-main:I4", "thm-main:I5", "l-4", "r-1", "obs-endpoint-invariant"}
+              "lemma-extremal-rot", "obs-rot-no-unique", "lemma-8", "thm-main:I3:premise", "thm-main:I6:premise", "thm-main:I1:premise",
+              "thm-main:I2:premise", "thm-main:I4:premise", "thm-main:I5:premise", "l-4", "r-1", "obs-endpoint-invariant"}
     assert {c.id for c in CLAIMS if c.enumeration} == tested
 
 

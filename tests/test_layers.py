@@ -1,4 +1,4 @@
-"""The layer rule of ARCHITECTURE.md: model <- scheduler_explorer <- proofs <- verify, imports downwards only.
+"""The layer rule of ARCHITECTURE.md: model <- scheduler_explorer <- proofs, synthesis <- verify, imports downwards only.
 
 Every import counts, at module level or inside a function, so a lazy import cannot hide a cycle.
 """
@@ -9,7 +9,9 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-LAYERS = ("model", "scheduler_explorer", "proofs", "verify")
+LAYERS = ("model", "scheduler_explorer", "proofs", "synthesis", "verify")
+# proofs and synthesis share a rank: neither may import the other
+RANK = {"model": 0, "scheduler_explorer": 1, "proofs": 2, "synthesis": 2, "verify": 3}
 
 
 def _imports(path: Path):
@@ -31,8 +33,9 @@ def test_every_layer_has_modules():
 
 @pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(ROOT)))
 def test_imports_go_downwards_only(path):
-    rank = LAYERS.index(path.relative_to(ROOT).parts[0])
-    bad = [(top, line) for top, line in _imports(path) if top in LAYERS and LAYERS.index(top) > rank]
+    own = path.relative_to(ROOT).parts[0]
+    bad = [(top, line) for top, line in _imports(path)
+           if top in LAYERS and (RANK[top] > RANK[own] or (RANK[top] == RANK[own] and top != own))]
     assert not bad, f"{path.relative_to(ROOT)} imports from a higher layer: {bad}"
 
 

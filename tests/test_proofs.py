@@ -12,7 +12,8 @@ from model.algorithms.circle import plan
 from model.algorithms.options import resolve_options
 from model.algorithms.registry import get_algorithm
 from model.classes import classify
-from model.costs import anchored_cost, anchored_targets, brute_force_optimum, d_star, polygon_through
+from model.costs import (anchored_cost, anchored_targets, brute_force_optimum, brute_matching_cost, d_star,
+                         polygon_through)
 from model.geometry import Ring, all_rings, arc_dist
 from model.symmetry import mirror_index, reflections, robots_on_line, rotation_classes
 from model.verdicts import Verdict
@@ -24,20 +25,21 @@ P, R = Verdict.HOLDS, Verdict.REFUTED
 
 REFUTED_AT = {
     3: set(),
-    4: {"r-02", "r-2", "lemma-8", "thm-main:I3", "thm-main:I6", "l-8"},
+    4: {"r-02", "r-2", "lemma-8", "thm-main:I3:premise", "thm-main:I6:premise", "l-8"},
     5: {"r-2"},
+    7: {"r-2"},
 }
 # Written out, not read from the registry: a claim added there must be pinned here by hand.
 ALL_CLAIMS = ("r-02", "r-02:exists", "r-2", "r-2:value", "l-5", "l-6", "obs-two-on-los", "obs-two-on-los:weak",
-              "obs-multi-los", "lemma-extremal-rot", "obs-rot-no-unique", "lemma-8", "thm-main:I3", "thm-main:I6",
-              "thm-main:I1", "thm-main:I2", "thm-main:I4", "thm-main:I5", "l-3", "l-4", "lem:n-robots",
+              "obs-multi-los", "lemma-extremal-rot", "obs-rot-no-unique", "lemma-8", "thm-main:I3:premise", "thm-main:I6:premise",
+              "thm-main:I1:premise", "thm-main:I2:premise", "thm-main:I4:premise", "thm-main:I5:premise", "l-3", "l-4", "lem:n-robots",
               "lem:n-robots:pending", "l-8", "lem:rot-invariance", "lem:rot-invariance:pending", "r-1",
               "obs-endpoint-invariant")
 EXPECTED = {n: {cid: (R if cid in bad else P) for cid in ALL_CLAIMS} for n, bad in REFUTED_AT.items()}
 
 
 def _marks(n):
-    return [pytest.mark.slow] if n == 5 else []
+    return [pytest.mark.slow] if n >= 5 else []
 
 
 @functools.lru_cache(maxsize=None)
@@ -82,10 +84,10 @@ def _check_static(cid, w):
     if cid == "lemma-8":
         assert c.lines_of_symmetry == 1 and not robots_on_line(ring, c.reflections[0])
         assert c.invariant_optimal_polygons
-    elif cid in ("thm-main:I3", "thm-main:I6"):
-        assert c.cls == cid[-2:] and c.invariant_optimal_polygons
+    elif cid in ("thm-main:I3:premise", "thm-main:I6:premise"):
+        assert c.cls == cid.split(":")[1] and c.invariant_optimal_polygons
     elif cid.startswith("thm-main:"):
-        assert c.cls == cid[-2:] and not c.invariant_optimal_polygons
+        assert c.cls == cid.split(":")[1] and not c.invariant_optimal_polygons
     elif cid == "obs-multi-los":
         assert c.cls == "I5" and not c.uniform
     elif cid == "lemma-extremal-rot":
@@ -153,10 +155,10 @@ def _static_violation(cid, ring, c):
         return c.cls == "I4" and len(c.extremal) == 1
     if cid == "lemma-8":
         return c.lines_of_symmetry == 1 and not on and bool(c.invariant_optimal_polygons)
-    if cid in ("thm-main:I3", "thm-main:I6"):
-        return c.cls == cid[-2:] and bool(c.invariant_optimal_polygons)
+    if cid in ("thm-main:I3:premise", "thm-main:I6:premise"):
+        return c.cls == cid.split(":")[1] and bool(c.invariant_optimal_polygons)
     if cid.startswith("thm-main:"):
-        return c.cls == cid[-2:] and not c.invariant_optimal_polygons
+        return c.cls == cid.split(":")[1] and not c.invariant_optimal_polygons
     if cid == "l-6":
         return c.lines_of_symmetry == 1 and len(c.extremal) == 1 and c.extremal[0] not in on
     if cid == "l-5":
@@ -188,8 +190,8 @@ def _assignment_violation(cid, ring):
     return False
 
 
-STATIC = ("obs-multi-los", "lemma-extremal-rot", "obs-rot-no-unique", "lemma-8", "thm-main:I1", "thm-main:I2",
-          "thm-main:I3", "thm-main:I4", "thm-main:I5", "thm-main:I6", "l-5", "l-6", "obs-two-on-los",
+STATIC = ("obs-multi-los", "lemma-extremal-rot", "obs-rot-no-unique", "lemma-8", "thm-main:I1:premise", "thm-main:I2:premise",
+          "thm-main:I3:premise", "thm-main:I4:premise", "thm-main:I5:premise", "thm-main:I6:premise", "l-5", "l-6", "obs-two-on-los",
           "obs-two-on-los:weak")
 TICKS = {3: 36, 4: 24, 5: 30}
 ASSIGNMENT_TICKS = {3: 18, 4: 12, 5: 10}
@@ -306,17 +308,18 @@ def test_order_keeping_bijections_decide_thm_main_as_all_bijections_do(cls):
     for n in (3, 4):
         answers = []
         for order_only in (True, False):
-            q = QUERIES[f"thm-main:{cls}"](n, order_only)
-            s = z3.Solver()
-            s.add(q.cases[0])
-            answers.append(s.check())
-        assert answers == [z3.unsat, z3.unsat], (cls, n)
+            q = QUERIES[f"thm-main:{cls}:premise"](n, order_only)
+            for case in q.cases:
+                s = z3.Solver()
+                s.add(case)
+                answers.append(s.check())
+        assert all(a == z3.unsat for a in answers), (cls, n)
 
 
 def test_smt2_files_carry_the_solver_parameters(tmp_path):
     from proofs.runner import run_claim
 
-    run_claim("l-5", 3, smt2_dir=str(tmp_path))
+    run_claim("l-3", 3, smt2_dir=str(tmp_path))
     (f,) = tmp_path.iterdir()
     assert f.read_text().startswith("(set-option :smt.arith.solver 2)\n")
 
@@ -328,3 +331,50 @@ def test_check_sends_joint_queries_instead_of_their_members():
     assert tasks[0] == "r-02+r-2:value"
     assert "r-02" not in tasks and "r-2:value" not in tasks and "r-2" in tasks
     assert len(tasks) == len(set(tasks))
+
+
+# --- the cheaper queries of n = 7, 8 ------------------------------------------------
+
+
+@pytest.mark.parametrize("n", [3, 4, 5, 6])
+def test_line_cases_give_the_optimum_onto_the_polygon_through_a_robot_at_0(n):
+    """Steps 2 and 3 of r-2:value's argument: with a robot at 0, the cheapest bijection onto the n-gon through it
+    costs as much as the cheapest sorted line matching of the cases (each a bijection onto that n-gon)."""
+    from proofs.claims import _line_cases
+
+    cases = _line_cases(n)
+    assert len(cases) == 2 ** ((n + 1) // 2) + 2 ** (n // 2) - 1
+    for targets, perm in cases:
+        assert sorted(perm) == list(range(n)) and targets == sorted(targets)
+        assert all((t - Fraction(s, n)) % 1 == 0 for t, s in zip(targets, perm))
+    m = 2 * n
+    for ring in all_rings(n, m):
+        if 0 not in ring.positions:
+            continue
+        best = brute_matching_cost(ring.positions, polygon_through(ring, 0), m)
+        line = min(sum(abs(x - t * m) for x, t in zip(ring.positions, targets)) for targets, _ in cases)
+        assert line == best, ring
+
+
+def test_the_rotation_step_finds_the_optimum_with_a_robot_on_its_vertex():
+    """Step 1: the optimum over half-tick rotations is attained with some robot on its vertex."""
+    for n, m in ((3, 9), (4, 8), (5, 10)):
+        for ring in all_rings(n, m):
+            at_robots = min(brute_matching_cost(ring.positions, polygon_through(ring, x), m) for x in ring.positions)
+            assert at_robots == brute_force_optimum(ring, grid=2)[0], ring
+
+
+@pytest.mark.parametrize("cid", ["r-1", "obs-endpoint-invariant"])
+def test_segment_claims_at_n7(cid):
+    r = result(7, cid)
+    assert r.verdict is P and r.seconds < 60, r.reason
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("n,cid,verdict", [(8, "r-2:value", P), (8, "r-02", R), (8, "r-1", P),
+                                           (8, "obs-endpoint-invariant", P)])
+def test_assignment_and_segment_claims_at_n8(n, cid, verdict):
+    r = result(n, cid)
+    assert r.verdict is verdict and r.seconds < 60, r.reason
+    if verdict is R:
+        recheck(cid, r.witness)

@@ -22,9 +22,9 @@ def test_proved_claims_exit_0():
 
 
 def test_refuted_claim_prints_witness_and_exits_1():
-    rc, out, _ = run("--n", "4", "--claim", "thm-main:I3")
+    rc, out, _ = run("--n", "4", "--claim", "thm-main:I3:premise")
     assert rc == 1
-    assert out.startswith("thm-main:I3  REFUTED") and "ticks=" in out and "fractions=" in out
+    assert out.startswith("thm-main:I3:premise  REFUTED") and "ticks=" in out and "fractions=" in out
 
 
 def test_json_keys_and_witness():
@@ -57,4 +57,4 @@ def test_smt2_files(tmp_path):
 
 def test_list():
     rc, out, _ = run("--list")
-    assert rc == 0 and "thm-main:I3:" in out and "scope:" in out
+    assert rc == 0 and "thm-main:I3:premise:" in out and "scope:" in out

@@ -11,17 +11,19 @@ import os
 import time
 from concurrent.futures import ProcessPoolExecutor, wait
 from dataclasses import dataclass, field, replace
+from fractions import Fraction
 
+from model.algorithms.registry import get_algorithm
 from model.classes import classify
 from model.geometry import Segment, all_rings
 from model.verdicts import Verdict
 from proofs import enumeration
 from proofs.registry import BY_ID, Z3_IDS
-from proofs.verdict import EXPLORATION, Z3, ClaimResult
+from proofs.verdict import EXPLORATION, SYNTHESIS, Z3, ClaimResult
 from scheduler_explorer.explorer import ExploreSettings
 from scheduler_explorer.parallel import end_pool, ignore_sigint
 from scheduler_explorer.sweep import SweepResult, run_sweep
-from verify.ledger import CLAIMS, LedgerRow
+from verify.ledger import CLAIMS, WITH_SOLVABILITY, LedgerRow
 
 MAX_EXAMPLES = 20
 
@@ -216,6 +218,7 @@ class CheckResult:
     interrupted: bool = False
     segment_skipped: str | None = None  # why the segment was not explored, when it was left out on purpose
     classified_all: bool = False  # False when an interrupt stopped the classification: the enumeration saw part
+    solvability: object | None = None  # ``synthesis.plan.Decision`` of ``--solvability``, else None
 
     @property
     def circle_total(self) -> Count:
@@ -268,7 +271,10 @@ TABLE_NO_SEGMENT = "not explored: a decision table (table:FILE) is an algorithm 
 
 
 def run_check(n: int, ticks: int, segment_length: int, settings: ExploreSettings, *, jobs: int = 1,
-              proofs: bool = True, timeout: float = 60.0, progress=None, mapper_factory=None) -> CheckResult:
+              proofs: bool = True, timeout: float = 60.0, progress=None, mapper_factory=None,
+              solvability: float | None = None, synthesis_progress=None) -> CheckResult:
+    """``solvability``: also decide every start's solvability (``verify synthesize``) with this many seconds
+    per problem; ``synthesis_progress(text)`` hears what it decides."""
     table = settings.algorithm.table
     if table is not None:
         table.check_grid(n, ticks)
@@ -306,6 +312,14 @@ def run_check(n: int, ticks: int, segment_length: int, settings: ExploreSettings
             res.segment = sweep("segment", segment_length, "segment")
             res.seconds["explore_segment"] = time.perf_counter() - t1
             res.interrupted = res.segment.interrupted
+        if solvability is not None and not res.interrupted:
+            from synthesis.cegar import Budget
+            from synthesis.plan import Scope, decide
+
+            t1 = time.perf_counter()
+            res.solvability = decide(Scope(n, ticks, tuple(res.classifications), settings.scheduler, settings.delta,
+                                           settings.rigid), Budget(seconds=solvability), progress=synthesis_progress)
+            res.seconds["synthesis"] = time.perf_counter() - t1
         if z3_futures and not res.interrupted:
             t1 = time.perf_counter()
             _wait_for_z3(z3_futures, tasks, progress)
@@ -366,7 +380,7 @@ def decide_claims(res: CheckResult, proofs: bool) -> list[LedgerRow]:
     z3_by_id = {r.id: r for r in res.z3}
     segs = [] if res.segment is None else [Segment(res.segment_length, s.positions) for s in res.segment.starts]
     out = []
-    for spec in CLAIMS:
+    for spec in (CLAIMS if res.solvability is None else WITH_SOLVABILITY):
         methods: list[ClaimResult] = []
         traces = []
         if spec.enumeration == "circle":
@@ -382,13 +396,47 @@ def decide_claims(res: CheckResult, proofs: bool) -> list[LedgerRow]:
             m, tr = _explored(res, spec)
             methods.append(m)
             traces = tr
+        if spec.synthesis:
+            methods.append(_synthesised(res, spec))
         for part in spec.parts:
-            sub = _enumerate(res, BY_ID[part])
+            sub = _synthesised(res, BY_ID[part])
             methods.append(replace(sub, reason=f"{part}: {sub.reason}" if sub.reason else part))
         if spec.z3 is not None and proofs:
             methods.append(_z3_method(res, spec, z3_by_id))
         out.append(LedgerRow(spec, tuple(methods), tuple(traces)))
     return out
+
+
+def _synthesised(res: CheckResult, spec) -> ClaimResult:
+    """A solvability claim decided by synthesis on both grids: refuted when a start of its classes gets the
+    other verdict on either grid, holds when every start gets its verdict on both."""
+    from model.verdicts import Solvability
+
+    starts = [p for p, c in res.classifications.items() if c.subclass in spec.synthesis or c.cls in spec.synthesis]
+    grids = f"{res.ticks} and {2 * res.ticks} ticks"
+    scope = (f"{_scope(res, 'circle')}, every decision table of candidate moves (synthesis) for each of "
+             f"{len(starts)} start(s) in {'/'.join(spec.synthesis)}, on {grids}")
+    if not starts:
+        return _method(res, spec, SYNTHESIS, Verdict.HOLDS, scope,
+                       "vacuous: no start of this class at this n and tick count", vacuous=True)
+    if res.solvability is None:
+        return _method(res, spec, SYNTHESIS, Verdict.UNKNOWN, scope,
+                       "not decided: verify check --solvability decides it", vacuous=None)
+    per = {v.start: v for v in res.solvability.starts}
+    other = Solvability.SOLVABLE if spec.impossible else Solvability.UNSOLVABLE
+    bad = [list(s) for s in starts if other in (per[s].verdict, per[s].finer)]
+    open_ = sum(1 for s in starts if Solvability.UNKNOWN in (per[s].verdict, per[s].finer))
+    counts = []
+    for label, pick in ((f"{res.ticks} ticks", lambda v: v.verdict), (f"{2 * res.ticks} ticks", lambda v: v.finer)):
+        got: dict[str, int] = {}
+        for s in starts:
+            w = str(pick(per[s]))
+            got[w] = got.get(w, 0) + 1
+        counts.append(f"{label}: " + ", ".join(f"{k} {v}" for k, v in sorted(got.items())))
+    differ = [list(s) for s in starts if per[s].differs]
+    note = "; ".join(counts) + (f"; the grids disagree on {differ}" if differ else "")
+    verdict = Verdict.REFUTED if bad else (Verdict.UNKNOWN if open_ else Verdict.HOLDS)
+    return _method(res, spec, SYNTHESIS, verdict, scope, note, len(bad), bad[:MAX_EXAMPLES])
 
 
 def _stopped_early(sweep: SweepResult, total: int | None) -> bool:
@@ -466,3 +514,116 @@ def _z3_method(res: CheckResult, spec, z3_by_id) -> ClaimResult:
                        else "no Z3 encoding of this claim", vacuous=None if res.interrupted else False)
     return _method(res, spec, Z3, r.verdict, f"n={res.n}, every real configuration (Z3, {r.seconds:.1f} s)",
                    r.reason or "", r.counterexamples, r.examples, r.vacuous, seconds=r.seconds, statistics=r.statistics)
+
+
+# --- several algorithms side by side (``verify check --algorithm paper,repaired``) ----------------
+
+
+def solved(start) -> bool:
+    """Whether an explored start (``sweep.StartResult``) is solved: every property holds on every execution."""
+    return all(Verdict(v) is Verdict.HOLDS for _, v in start.verdicts)
+
+
+def invariant_on_ticks(c) -> bool:
+    """Whether a start (its ``Classification``) has an invariant optimal polygon with every vertex on a tick.
+
+    Only those can be reached on this grid: from a symmetric start the adversary can keep every Look
+    symmetric (mirror robots look and move in turn), so the robots end on an invariant polygon; one
+    with vertices on half ticks needs the grid of twice as many ticks.
+    """
+    return any(all(Fraction(v).denominator == 1 for v in poly) for poly in c.invariant_optimal_polygons)
+
+
+@dataclass
+class Comparison:
+    """One ``CheckResult`` per algorithm, on the same starts (the first also ran the solver)."""
+
+    results: list[CheckResult]
+
+    @property
+    def names(self) -> list[str]:
+        return [r.settings.algorithm.name for r in self.results]
+
+    @property
+    def interrupted(self) -> bool:
+        return any(r.interrupted for r in self.results)
+
+    def solved_sets(self) -> list[set]:
+        return [set() if r.circle is None else {s.positions for s in r.circle.starts if solved(s)} for r in self.results]
+
+    def solved_table(self) -> dict[str, dict[str, int]]:
+        """Per class: starts, solvable (an invariant optimal polygon), on ticks (one with tick vertices), and
+        how many starts each algorithm solves."""
+        first = self.results[0]
+        sets = self.solved_sets()
+        out: dict[str, dict[str, int]] = {}
+        for pos, c in first.classifications.items():
+            row = out.setdefault(c.subclass, {"starts": 0, "solvable": 0, "on_ticks": 0, **{n: 0 for n in self.names}})
+            row["starts"] += 1
+            row["solvable"] += int(c.solvable)
+            row["on_ticks"] += int(invariant_on_ticks(c))
+            for name, got in zip(self.names, sets):
+                row[name] += int(pos in got)
+        order = list(first.class_table())
+        return {k: out[k] for k in order if k in out}
+
+    def differences(self) -> dict[str, list[tuple[int, ...]]]:
+        """Starts solved by one algorithm and not by another: ``"A not B"`` -> sorted starts."""
+        sets = self.solved_sets()
+        out = {}
+        for i, a in enumerate(self.names):
+            for j, b in enumerate(self.names):
+                if i != j:
+                    out[f"{a} not {b}"] = sorted(sets[i] - sets[j])
+        return out
+
+    def unsolved_without_tick_polygon(self) -> list[tuple[tuple[int, ...], str, list[str]]]:
+        """Starts with no invariant optimal polygon on ticks (no algorithm solves them here): start, class,
+        and for each algorithm the properties it violates there (collision_free and min_sum must hold)."""
+        first = self.results[0]
+        by_alg = [{} if r.circle is None else {s.positions: s for s in r.circle.starts} for r in self.results]
+        out = []
+        for pos, c in first.classifications.items():
+            if invariant_on_ticks(c):
+                continue
+            bad = []
+            for name, starts in zip(self.names, by_alg):
+                s = starts.get(pos)
+                bad.append("not explored" if s is None else
+                           ", ".join(p for p, v in s.verdicts if Verdict(v) is Verdict.REFUTED) or "none")
+            out.append((pos, c.subclass, bad))
+        return sorted(out)
+
+
+def run_compare(n: int, ticks: int, segment_length: int, settings: list[ExploreSettings], *, proofs: bool = True,
+                progress=None, **kw) -> Comparison:
+    """``run_check`` for each algorithm of ``settings`` on the same starts; the solver runs once (its claims
+    do not depend on the algorithm) and every ledger gets its results."""
+    results: list[CheckResult] = []
+    for k, s in enumerate(settings):
+        res = run_check(n, ticks, segment_length, s, proofs=proofs and k == 0, progress=_labelled(progress, s.algorithm.name), **kw)
+        if k > 0:
+            res.z3, res.z3_error = results[0].z3, results[0].z3_error
+            res.claims = decide_claims(res, proofs)
+        results.append(res)
+        if res.interrupted:
+            break
+    return Comparison(results)
+
+
+def _labelled(progress, name: str):
+    """``progress`` with the algorithm's name on every sweep's label (the solver's runs once, unlabelled)."""
+    if progress is None:
+        return None
+
+    def report(label, *rest):
+        progress(label if label == Z3_LABEL else f"{label} ({name})", *rest)
+    return report
+
+
+def solved_starts(n: int, ticks: int, cls: str, algorithm: str = "repaired") -> tuple[tuple[int, ...], ...]:
+    """The starts of class ``cls`` (a subclass name: "I3", "I1''", ...) of n robots on ``ticks`` that
+    ``algorithm`` solves (every property holds on every ASYNC, non-rigid, delta = 1 execution)."""
+    starts = [r.positions for r in all_rings(n, ticks) if classify(r).subclass == cls]
+    sweep = run_sweep(n, ticks, ExploreSettings(get_algorithm(algorithm)), starts=starts, with_traces=False)
+    return tuple(s.positions for s in sweep.starts if solved(s))

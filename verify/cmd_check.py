@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import json
 import math
 import os
 import time
@@ -12,9 +11,12 @@ import time
 from model.errors import InputError
 from model.verdicts import WORDS, Verdict
 from scheduler_explorer.explorer import DEFAULT_MAX_STATES
+from scheduler_explorer.settings import choose_loop
 from scheduler_explorer.sweep import KernelNote
-from verify.args import positive_int, positive_seconds, robot_count
-from verify.check import MAX_STARTS, Count, Z3Progress, default_segment_length, default_ticks, estimate_work, run_check
+from verify.args import algorithm_names, positive_int, positive_seconds, robot_count
+from verify.check import (
+    MAX_STARTS, Count, Z3Progress, default_segment_length, default_ticks, estimate_work, run_check, run_compare,
+)
 from verify.cli import interrupted
 from verify.common import (
     add_semantics_arguments, cannot_write, check_output_dir, check_output_file, load_json, read_text,
@@ -22,8 +24,9 @@ from verify.common import (
 )
 from verify.jsonout import dumps
 from verify.junit import junit_xml
-from verify.ledger import CLAIM_IDS
-from verify.report import ledger_text, write_report
+from verify.ledger import ROW_IDS
+from verify.report import compare_text, ledger_text, write_compare_report, write_report
+from verify.synthesis_files import write_decision
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
@@ -49,6 +52,11 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--junit", metavar="FILE", help="also write the ledger as JUnit XML: one test case per claim, "
                                                   "REFUTED a failure, UNKNOWN skipped")
     p.add_argument("--expect", metavar="FILE", help="JSON (or TOML) mapping claim id -> expected verdict; exit 0 exactly when all match")
+    p.add_argument("--solvability", action="store_true",
+                   help="also decide every start's solvability by any algorithm (verify synthesize): rows solvable:I1'' "
+                        "... solvable:I6, and thm-main's impossibility half; tables and certificates in OUT/synthesis/")
+    p.add_argument("--synthesis-timeout", type=positive_seconds, default=120.0, metavar="S",
+                   help="with --solvability: seconds per synthesis problem (default 120)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
     p.add_argument("--force", action="store_true",
                    help=f"run even when the estimate says the check is too big (more than {MAX_STARTS:,} starts, "
@@ -74,7 +82,7 @@ def load_expect(path: str) -> dict[str, Verdict]:
         raise InputError(f"{path} must map claim ids to verdicts")
     out = {}
     for k, v in data.items():
-        if k not in CLAIM_IDS:
+        if k not in ROW_IDS:
             raise InputError(f"{path}: unknown claim id '{k}'")
         try:
             out[k] = Verdict.from_word(v)
@@ -111,9 +119,8 @@ class Progress:
         if not self.enabled:
             return
         now = time.perf_counter()
-        if isinstance(r, KernelNote):  # a line to keep: under the progress line, not over it
-            self.end()
-            self._line(f"{label:8} {r.text}", True)
+        if isinstance(r, KernelNote):  # the kernel runs next: a line to keep when it compiles, none when it loads
+            self.warm_kernel(label)
             return
         if isinstance(r, Z3Progress):
             if self._due(label, done, total, now):
@@ -133,6 +140,17 @@ class Progress:
         line = (f"{label:8} [{_bar(done, total)}] {done}/{total} starts, {self.states} states, {rate:,.0f} states/s"
                 + (f", {el:.0f} s" if done == total else "" if left is None else f", about {left:.0f} s left"))
         self._line(line, done == total)
+
+    def warm_kernel(self, label) -> None:
+        """Has the compiled kernel compiled or loaded now, with a line of its own when it compiles."""
+        from scheduler_explorer.loop_compiled import COMPILE_NOTICE, warm_up
+
+        def announce():
+            if self.enabled:
+                self.end()
+                self._line(f"{label:8} {COMPILE_NOTICE}", True)
+
+        warm_up(announce)
 
     def time_left(self, done: int, total: int, now: float) -> float | None:
         """Seconds left in the current sweep, or None while the rate so far says too little (see ETA_MIN_FRACTION)."""
@@ -227,6 +245,50 @@ def refuse_if_too_big(n: int, ticks: int, seg: int, max_states: int, proofs: boo
         f"state bound{z3}; that is {' and '.join(over)} (--force runs it anyway)")
 
 
+def _resolved(args, n: int, ticks: int, seg: int, settings, algorithm: str) -> list[str]:
+    """The command line that reruns a comparison with every default spelled out (run.txt)."""
+    return (["check", "--n", str(n), "--ticks", str(ticks), "--segment-length", str(seg), "--scheduler", settings.scheduler,
+             "--delta", str(settings.delta), "--algorithm", algorithm]
+            + (["--rigid"] if settings.rigid else [])
+            + [x for k, v in settings.algorithm.options.items() for x in ("--option", f"{k}={v}")]
+            + (["--no-proofs"] if args.no_proofs else ["--timeout", str(args.timeout)])
+            + ["--max-states", str(args.max_states), "--out", args.out])
+
+
+def _run_compare(args, out, err, n: int, ticks: int, seg: int, names: list[str]) -> int:
+    """``--algorithm A,B``: every algorithm on the same starts, one ledger with a column each."""
+    for flag, given in (("--expect", args.expect), ("--junit", args.junit)):
+        if given is not None:
+            raise InputError(f"{flag} takes the ledger of one algorithm, not of {len(names)} side by side")
+    settings = [settings_from_args(argparse.Namespace(**{**vars(args), "algorithm": name}), "circle") for name in names]
+    check_output_dir(args.out, "--out")
+    if not args.force:
+        refuse_if_too_big(n, ticks, seg, args.max_states, not args.no_proofs)
+    progress = Progress(err, not args.quiet)
+    mappers = _mapper_factory(args)
+    if mappers is not None and any(choose_loop(s, n, ticks) == "numba" for s in settings):
+        progress.warm_kernel("circle")  # as run does: once here, not in every worker
+    cmp = run_compare(n, ticks, seg, settings, jobs=args.jobs, proofs=not args.no_proofs, timeout=args.timeout,
+                      progress=progress, mapper_factory=mappers)
+    progress.end()
+    # The options are the first algorithm's; the repaired one takes none, so the others' are the defaults.
+    resolved = _resolved(args, n, ticks, seg, settings[0], ",".join(names))
+    try:
+        report = write_compare_report(cmp, args.out, resolved)
+    except OSError as e:
+        raise cannot_write(e.filename or args.out, e) from None
+    if args.json:
+        print(dumps({k: report[k] for k in ("n", "ticks", "algorithms", "complete", "claims", "solved", "seconds")}), file=out)
+    else:
+        print(compare_text(cmp), file=out)
+        total = sum(r.seconds.get("total", 0.0) for r in cmp.results)
+        print(f"\nreport: {args.out}/report.md (wall time {total:.1f} s)", file=out)
+    if cmp.interrupted:
+        print(interrupted("check"), file=err)
+        return 130
+    return 0 if all(c.verdict is Verdict.HOLDS for r in cmp.results for c in r.claims) else 1
+
+
 def run(args, out, err) -> int:
     n = args.n
     ticks = args.ticks or default_ticks(n)
@@ -235,6 +297,9 @@ def run(args, out, err) -> int:
     seg = args.segment_length or default_segment_length(n)
     if seg % (2 * n):
         raise InputError(f"the segment length {seg} is not a multiple of 2n = {2 * n}")
+    names = algorithm_names(args.algorithm)
+    if len(names) > 1:
+        return _run_compare(args, out, err, n, ticks, seg, names)
     expect = load_expect(args.expect) if args.expect else None
     settings = settings_from_args(args, "circle")
     check_output_dir(args.out, "--out")
@@ -243,8 +308,13 @@ def run(args, out, err) -> int:
     if not args.force:
         refuse_if_too_big(n, ticks, seg, args.max_states, not args.no_proofs)
     progress = Progress(err, not args.quiet)
+    mappers = _mapper_factory(args)
+    if mappers is not None and choose_loop(settings, n, ticks) == "numba":
+        progress.warm_kernel("circle")  # here, once: else every worker compiles it, unannounced
+    note = None if args.quiet else (lambda text: print(f"synthesis: {text}", file=err, flush=True))
     res = run_check(n, ticks, seg, settings, jobs=args.jobs, proofs=not args.no_proofs, timeout=args.timeout,
-                    progress=progress, mapper_factory=_mapper_factory(args))
+                    progress=progress, mapper_factory=mappers,
+                    solvability=args.synthesis_timeout if args.solvability else None, synthesis_progress=note)
     progress.end()
     resolved = (["check", "--n", str(n), "--ticks", str(ticks), "--segment-length", str(seg), "--scheduler", settings.scheduler,
                  "--delta", str(settings.delta), "--algorithm", settings.algorithm.name]
@@ -252,7 +322,11 @@ def run(args, out, err) -> int:
                 + [x for k, v in settings.algorithm.options.items() for x in ("--option", f"{k}={v}")]
                 + (["--no-proofs"] if args.no_proofs else ["--timeout", str(args.timeout)])
                 + ["--max-states", str(args.max_states), "--out", args.out])
+    if args.solvability:
+        resolved += ["--solvability", "--synthesis-timeout", str(args.synthesis_timeout)]
     try:
+        if res.solvability is not None:
+            write_decision(res.solvability, os.path.join(args.out, "synthesis"))
         report = write_report(res, args.out, resolved)
     except OSError as e:
         raise cannot_write(e.filename or args.out, e) from None

@@ -15,7 +15,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
         "prove", help="prove or refute the paper's claims with Z3 for a fixed number of robots",
         description="For each claim, Z3 searches real positions for a counterexample: PROVED when there is none, "
                     "REFUTED with a witness re-checked in the exact model, UNKNOWN on timeout.",
-        epilog="example: verify prove --n 4 --claim thm-main:I3 --json")
+        epilog="example: verify prove --n 4 --claim thm-main:I3:premise --json")
     p.add_argument("--n", type=robot_count, help="number of robots (at least 2)")
     p.add_argument("--claim", action="append", metavar="ID",
                    help="claim to check (repeatable; default: all; --list shows the IDs)")

@@ -27,7 +27,7 @@ from model.geometry import Ring, Segment
 from model.segment import targets as segment_targets
 from model.symmetry import reflections
 from model.verdicts import WORDS, Verdict
-from proofs.verdict import EXPLORATION, Z3
+from proofs.verdict import STARTS_AS_EXAMPLES, Z3
 from verify.common import trace_filename
 from verify.jsonout import exact
 from verify.report import header, narrate
@@ -267,7 +267,7 @@ def _claim_section(c, files: list[str], views: _Views) -> str:
     out.append("</ul>")
     domain = "segment" if c.spec.enumeration == "segment" or c.spec.classes == ("segment",) else "circle"
     for m in c.methods:
-        if m.verdict is Verdict.REFUTED and m.method != EXPLORATION and m.examples:
+        if m.verdict is Verdict.REFUTED and m.method not in STARTS_AS_EXAMPLES and m.examples:
             w = m.examples[0]
             text = m.reason if m.method == Z3 else w.get("text", "")
             out.append(views.config(witness_view(c.spec.id, m.method, w, text, domain)))

@@ -17,11 +17,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from model.verdicts import Verdict, combine
-from proofs.registry import LEDGER, LEDGER_IDS, Claim
+from proofs.registry import LEDGER, LEDGER_IDS, SOLVABILITY_LEDGER, Claim
 from proofs.verdict import ClaimResult
 
 CLAIMS: tuple[Claim, ...] = LEDGER
 CLAIM_IDS = LEDGER_IDS
+WITH_SOLVABILITY: tuple[Claim, ...] = SOLVABILITY_LEDGER  # the rows of ``verify check --solvability``
+ROW_IDS = tuple(c.id for c in WITH_SOLVABILITY)  # every id a ledger row can have
 
 
 @dataclass(frozen=True)

@@ -25,10 +25,10 @@ from verify.figures import circle_svg, contact_sheet, segment_svg, trace_frames
 from verify.jsonout import exact
 from model.verdicts import Verdict
 from proofs.enumeration import reached
-from proofs.verdict import ENUMERATION, EXPLORATION, Z3
+from proofs.verdict import ENUMERATION, EXPLORATION, STARTS_AS_EXAMPLES, SYNTHESIS, Z3
 
 MAX_TRACE_FILES = 10  # per claim; the count of counterexample starts is always complete
-SHORT = {ENUMERATION: "enum", EXPLORATION: "explore", Z3: "z3"}
+SHORT = {ENUMERATION: "enum", EXPLORATION: "explore", Z3: "z3", SYNTHESIS: "synth"}
 
 
 def _how(c) -> str:
@@ -60,15 +60,21 @@ def _starts_text(total, counts: dict, complete: bool, skipped: bool = False) -> 
     return f"{total.text()} starts: {', '.join(done)}"
 
 
-def header(res) -> str:
+def _scope_line(res) -> str:
     s = res.settings
     counts = start_counts(res)
     circle = _starts_text(res.circle_total, counts["circle"], not res.interrupted)
     segment = _starts_text(res.segment_total, counts["segment"], not res.interrupted, skipped=bool(res.segment_skipped))
     sched = f"{s.scheduler}, {'rigid' if s.rigid else f'non-rigid delta={s.delta}'}"
-    opts = ", ".join(f"{k}={v}" for k, v in s.algorithm.options.items())
-    return (f"n = {res.n}: circle of {res.ticks} ticks ({circle}), segment [0,{res.segment_length}] "
-            f"({segment}); {sched}; algorithm {s.algorithm.name}\noptions: {opts}")
+    return f"n = {res.n}: circle of {res.ticks} ticks ({circle}), segment [0,{res.segment_length}] ({segment}); {sched}"
+
+
+def _options_text(res) -> str:
+    return ", ".join(f"{k}={v}" for k, v in res.settings.algorithm.options.items())
+
+
+def header(res) -> str:
+    return f"{_scope_line(res)}; algorithm {res.settings.algorithm.name}\noptions: {_options_text(res)}"
 
 
 def ledger_text(res) -> str:
@@ -80,8 +86,9 @@ def ledger_text(res) -> str:
         lines.append(f"{c.spec.id:<{w}}  {c.verdict.word:<8} {cex if cex else '':>6}  {_how(c):<30} {c.spec.statement}")
     lines.append("")
     lines.append("scopes: enum = every start of the sweep; explore = every adversarial execution of every start of "
-                 "the claim's classes; z3 = every real configuration of n robots; (v) = vacuous, nothing in the\n"
-                 "claim's class; (w) = a weaker check than the claim: its FAIL refutes, its ok does not count.\n"
+                 "the claim's classes; z3 = every real configuration of n robots; synth = every algorithm, as a decision\n"
+                 "table on the tick grid (m and 2m ticks, verify synthesize); (v) = vacuous, nothing in the claim's class;\n"
+                 "(w) = a weaker check than the claim: its FAIL refutes, its ok does not count.\n"
                  "'starts' = counterexample starts.")
     lines.append("")
     lines.append(class_table_text(res))
@@ -268,6 +275,13 @@ def write_report(res, out_dir: str, argv: list[str]) -> dict:
     for k, row in res.class_table().items():
         md.append(f"| {k} | {row['starts']} | {row['solvable']} |")
     md.append("")
+    if res.solvability is not None:
+        from verify.synthesis_files import decision_json, text
+
+        md += ["## Solvability by any algorithm (`verify synthesize`)", "",
+               "Each class jointly, then each start alone where no joint table exists; every start also scaled "
+               "by two on twice the ticks. Tables (`--algorithm table:FILE`) and certificates (`verify synthesize "
+               "--recheck FILE`) are in `synthesis/`.", "", "```", text(decision_json(res.solvability)), "```", ""]
     written_traces: dict[str, str] = {}
     for c in res.claims:
         files = []
@@ -280,7 +294,7 @@ def write_report(res, out_dir: str, argv: list[str]) -> dict:
             files.append(os.path.relpath(path, out_dir))
         witness = witnessed_by = None
         for m in c.methods:
-            if m.verdict is Verdict.REFUTED and m.examples and m.method != EXPLORATION:
+            if m.verdict is Verdict.REFUTED and m.examples and m.method not in STARTS_AS_EXAMPLES:
                 witness, witnessed_by = m.examples[0], m
                 break
         claims_json.append({
@@ -389,3 +403,126 @@ def property_summary(res) -> str:
         return ""
     c = res.circle.counts()
     return "starts violating each property (circle): " + ", ".join(f"{p} {c[p]}" for p in PROPERTY_NAMES)
+
+
+# --- several algorithms side by side (``verify check --algorithm paper,repaired``) ----------------
+
+MAX_LISTED = 30  # starts listed per difference in report.md; report.json lists them all
+
+
+def compare_header(cmp) -> str:
+    first = cmp.results[0]
+    lines = [f"{_scope_line(first)}; algorithms {', '.join(cmp.names)}"]
+    lines += [f"options ({r.settings.algorithm.name}): {_options_text(r) or 'none'}" for r in cmp.results]
+    return "\n".join(lines)
+
+
+def compare_text(cmp) -> str:
+    """The ledger of every algorithm, one verdict column each, and the starts each solves per class."""
+    lines = [compare_header(cmp), ""]
+    rows = list(zip(*[r.claims for r in cmp.results]))
+    w = max(len(c.spec.id) for c in cmp.results[0].claims)
+    cols = [max(len(name), 16) for name in cmp.names]
+    lines.append(f"{'claim':<{w}}  " + "  ".join(f"{name:<{k}}" for name, k in zip(cmp.names, cols)) + "  statement")
+    for row in rows:
+        cells = [f"{c.verdict.word}{f' ({c.counterexamples})' if c.counterexamples else ''}" for c in row]
+        lines.append(f"{row[0].spec.id:<{w}}  " + "  ".join(f"{x:<{k}}" for x, k in zip(cells, cols)) + f"  {row[0].spec.statement}")
+    lines.append("")
+    lines.append("(k) = counterexample starts. Only the explore rows run the algorithm named; enumeration, Z3 and synthesis\n"
+                 "rows are the same for every column (Z3 encodes the paper's steps).")
+    lines.append("")
+    lines.append(solved_table_text(cmp))
+    no_tick = cmp.unsolved_without_tick_polygon()
+    worse = [sum(1 for _, _, bad in no_tick if "collision_free" in bad[k] or "min_sum" in bad[k]) for k in range(len(cmp.names))]
+    lines.append(f"{len(no_tick)} start(s) with no invariant optimal polygon on ticks (no algorithm solves them here); "
+                 "of these, with a collision or a min_sum violation: " + ", ".join(f"{name} {k}" for name, k in zip(cmp.names, worse)))
+    if cmp.interrupted:
+        lines.append("")
+        lines.append("INCOMPLETE: interrupted; the algorithms after the interrupted one were not run")
+    return "\n".join(lines)
+
+
+def solved_table_text(cmp) -> str:
+    t = cmp.solved_table()
+    head = ["starts", "solvable", "on ticks", *cmp.names]
+    widths = [max(len(h), 6) for h in head]
+    lines = ["solved: every property holds on every execution; on ticks: an invariant optimal polygon with tick vertices",
+             "class  " + "  ".join(f"{h:>{k}}" for h, k in zip(head, widths))]
+    keys = ["starts", "solvable", "on_ticks", *cmp.names]
+    for cls, row in [*t.items(), ("all", {k: sum(r[k] for r in t.values()) for k in keys})]:
+        lines.append(f"{cls:<5}  " + "  ".join(f"{row[k]:>{w}}" for k, w in zip(keys, widths)))
+    return "\n".join(lines)
+
+
+def _fmt_start(pos) -> str:
+    return ",".join(map(str, pos))
+
+
+def write_compare_report(cmp, out_dir: str, argv: list[str]) -> dict:
+    """One full report per algorithm in ``out_dir/<name>/``; report.md, report.json and run.txt of
+    ``out_dir`` compare them.  Returns the comparison's report.json object."""
+    os.makedirs(out_dir, exist_ok=True)
+    for name in _TOP_FILES:
+        if os.path.isfile(os.path.join(out_dir, name)):
+            os.remove(os.path.join(out_dir, name))
+    subs = {}
+    for r in cmp.results:
+        name = r.settings.algorithm.name
+        sub = _slug(name)
+        write_report(r, os.path.join(out_dir, sub), argv)
+        subs[name] = f"{sub}/report.md"
+    first = cmp.results[0]
+    rows = list(zip(*[r.claims for r in cmp.results]))
+    md = [f"# minsum-verify report: n = {first.n}, {' vs '.join(cmp.names)}", "", "```", compare_header(cmp), "```", ""]
+    if cmp.interrupted:
+        md += ["**INCOMPLETE**: the run was interrupted; what finished is reported, the rest is UNKNOWN.", ""]
+    md += ["Each algorithm's own report, with its counterexamples: "
+           + ", ".join(f"[{name}]({path})" for name, path in subs.items()) + ".", ""]
+    md += ["## Claims ledger, side by side", "",
+           "| claim | " + " | ".join(cmp.names) + " | statement |", "|---|" + "---|" * len(cmp.names) + "---|"]
+    for row in rows:
+        cells = [f"**{c.verdict.word}**" + (f" ({c.counterexamples})" if c.counterexamples else "") for c in row]
+        md.append(f"| `{row[0].spec.id}` | " + " | ".join(cells) + f" | {row[0].spec.statement} |")
+    md += ["", "(k): counterexample starts. Only the explore rows run the algorithm of their column; enumeration, Z3 and "
+           "synthesis rows are the same in every column (Z3 encodes the paper's steps).", ""]
+    md += [f"## Starts solved, per class ({' vs '.join(cmp.names)})", "",
+           "A start is solved when every property (" + ", ".join(PROPERTY_NAMES) + ") holds on every execution. "
+           "*solvable*: some optimal polygon is invariant under the start's symmetries; *on ticks*: one of them has "
+           "every vertex on a tick, which is what a run on this grid can reach (the adversary can keep a symmetric "
+           "start symmetric at every Look).", ""]
+    t = cmp.solved_table()
+    keys = ["starts", "solvable", "on_ticks", *cmp.names]
+    md += ["| class | starts | solvable | on ticks | " + " | ".join(cmp.names) + " |", "|---|" + "---|" * len(keys)]
+    for cls, row in [*t.items(), ("all", {k: sum(r[k] for r in t.values()) for k in keys})]:
+        md.append(f"| {cls} | " + " | ".join(str(row[k]) for k in keys) + " |")
+    md.append("")
+    diffs = cmp.differences()
+    for label, starts in diffs.items():
+        md.append(f"Solved by {label}: {len(starts)}" + (": " + "; ".join(_fmt_start(p) for p in starts[:MAX_LISTED])
+                                                         + (" ..." if len(starts) > MAX_LISTED else "") if starts else ""))
+        md.append("")
+    no_tick = cmp.unsolved_without_tick_polygon()
+    md += ["## Starts no algorithm solves on this grid", "",
+           f"{len(no_tick)} start(s) have no invariant optimal polygon with tick vertices. An algorithm must not make "
+           "them worse: no collision, no min_sum violation. Properties violated there, per algorithm:", ""]
+    if no_tick:
+        md += ["| start | class | " + " | ".join(cmp.names) + " |", "|---|---|" + "---|" * len(cmp.names)]
+        md += [f"| {_fmt_start(p)} | {cls} | " + " | ".join(bad) + " |" for p, cls, bad in no_tick]
+        md.append("")
+    report = {
+        "format": "minsum-verify/comparison@1",
+        "n": first.n, "ticks": first.ticks, "segment_length": first.segment_length,
+        "scheduler": first.settings.scheduler, "rigid": first.settings.rigid, "delta": first.settings.delta,
+        "algorithms": cmp.names, "complete": not cmp.interrupted, "reports": subs,
+        "claims": [{"id": row[0].spec.id, "statement": row[0].spec.statement,
+                    "verdicts": {name: c.verdict.word for name, c in zip(cmp.names, row)},
+                    "counterexample_starts": {name: c.counterexamples for name, c in zip(cmp.names, row)}} for row in rows],
+        "solved": t,
+        "differences": {k: [list(p) for p in v] for k, v in diffs.items()},
+        "no_tick_polygon": [{"positions": list(p), "class": cls, "violated": dict(zip(cmp.names, bad))} for p, cls, bad in no_tick],
+        "seconds": {name: r.seconds for name, r in zip(cmp.names, cmp.results)},
+    }
+    _write(os.path.join(out_dir, "run.txt"), run_text(argv))
+    _write(os.path.join(out_dir, "report.json"), json.dumps(report, indent=1) + "\n")
+    _write(os.path.join(out_dir, "report.md"), "\n".join(md) + "\n")
+    return report
