@@ -578,7 +578,7 @@ class Comparison:
         return out
 
     def unsolved_without_tick_polygon(self) -> list[tuple[tuple[int, ...], str, list[str]]]:
-        """Starts with no invariant optimal polygon on ticks (no algorithm solves them here): start, class,
+        """Starts with no invariant optimal polygon on ticks (presumably unsolvable here; ``verify synthesize`` decides it): start, class,
         and for each algorithm the properties it violates there (collision_free and min_sum must hold)."""
         first = self.results[0]
         by_alg = [{} if r.circle is None else {s.positions: s for s in r.circle.starts} for r in self.results]

@@ -253,7 +253,7 @@ def class_table(res) -> str:
             for k, row in t.items()]
     total = (f"<tr class=total><td>all</td><td class=num>{sum(r['starts'] for r in t.values())}</td>"
              f"<td class=num>{sum(r['solvable'] for r in t.values())}</td></tr>")
-    return "\n".join(['<table id="class-table"><thead><tr><th>class</th><th>starts</th><th>solvable</th></tr></thead>',
+    return "\n".join(['<table id="class-table"><thead><tr><th>class</th><th>starts</th><th title="starts with an optimal polygon invariant under their symmetries (the premise of the paper, not solvability)">sym.opt.</th></tr></thead>',
                       "<tbody>", *rows, total, "</tbody></table>"])
 
 

@@ -28,6 +28,10 @@ from proofs.enumeration import reached
 from proofs.verdict import ENUMERATION, EXPLORATION, STARTS_AS_EXAMPLES, SYNTHESIS, Z3
 
 MAX_TRACE_FILES = 10  # per claim; the count of counterexample starts is always complete
+# The class table's count of starts with a symmetric optimal polygon: the premise of the paper's
+# argument, which is not solvability (verify check --solvability decides that).
+SYM_OPT = ("sym.opt. = starts with an optimal polygon invariant under their symmetries (the paper's premise; "
+           "not solvability)")
 SHORT = {ENUMERATION: "enum", EXPLORATION: "explore", Z3: "z3", SYNTHESIS: "synth"}
 
 
@@ -101,10 +105,11 @@ def ledger_text(res) -> str:
 
 def class_table_text(res) -> str:
     t = res.class_table()
-    lines = ["class   starts  solvable"]
+    lines = ["class   starts  sym.opt."]
     for k, row in t.items():
         lines.append(f"{k:<6} {row['starts']:>7} {row['solvable']:>9}")
     lines.append(f"{'all':<6} {sum(r['starts'] for r in t.values()):>7} {sum(r['solvable'] for r in t.values()):>9}")
+    lines.append(SYM_OPT)
     return "\n".join(lines)
 
 
@@ -271,7 +276,7 @@ def write_report(res, out_dir: str, argv: list[str]) -> dict:
     for c in res.claims:
         how = "<br>".join(f"{m.method}: {m.verdict.word} ({m.scope}{'; ' + m.reason if m.reason else ''})" for m in c.methods)
         md.append(f"| `{c.spec.id}` | **{c.verdict.word}** | {c.counterexamples or ''} | {how} | {c.spec.statement} |")
-    md += ["", "## Classes", "", "| class | starts | solvable |", "|---|---|---|"]
+    md += ["", "## Classes", "", SYM_OPT, "", "| class | starts | sym.opt. |", "|---|---|---|"]
     for k, row in res.class_table().items():
         md.append(f"| {k} | {row['starts']} | {row['solvable']} |")
     md.append("")
@@ -434,7 +439,7 @@ def compare_text(cmp) -> str:
     lines.append(solved_table_text(cmp))
     no_tick = cmp.unsolved_without_tick_polygon()
     worse = [sum(1 for _, _, bad in no_tick if "collision_free" in bad[k] or "min_sum" in bad[k]) for k in range(len(cmp.names))]
-    lines.append(f"{len(no_tick)} start(s) with no invariant optimal polygon on ticks (no algorithm solves them here); "
+    lines.append(f"{len(no_tick)} start(s) with no invariant optimal polygon on ticks (presumably unsolvable on this grid: verify synthesize decides it); "
                  "of these, with a collision or a min_sum violation: " + ", ".join(f"{name} {k}" for name, k in zip(cmp.names, worse)))
     if cmp.interrupted:
         lines.append("")
@@ -444,7 +449,7 @@ def compare_text(cmp) -> str:
 
 def solved_table_text(cmp) -> str:
     t = cmp.solved_table()
-    head = ["starts", "solvable", "on ticks", *cmp.names]
+    head = ["starts", "sym.opt.", "on ticks", *cmp.names]
     widths = [max(len(h), 6) for h in head]
     lines = ["solved: every property holds on every execution; on ticks: an invariant optimal polygon with tick vertices",
              "class  " + "  ".join(f"{h:>{k}}" for h, k in zip(head, widths))]
@@ -487,12 +492,12 @@ def write_compare_report(cmp, out_dir: str, argv: list[str]) -> dict:
            "synthesis rows are the same in every column (Z3 encodes the paper's steps).", ""]
     md += [f"## Starts solved, per class ({' vs '.join(cmp.names)})", "",
            "A start is solved when every property (" + ", ".join(PROPERTY_NAMES) + ") holds on every execution. "
-           "*solvable*: some optimal polygon is invariant under the start's symmetries; *on ticks*: one of them has "
+           "*sym.opt.*: some optimal polygon is invariant under the start's symmetries; *on ticks*: one of them has "
            "every vertex on a tick, which is what a run on this grid can reach (the adversary can keep a symmetric "
            "start symmetric at every Look).", ""]
     t = cmp.solved_table()
     keys = ["starts", "solvable", "on_ticks", *cmp.names]
-    md += ["| class | starts | solvable | on ticks | " + " | ".join(cmp.names) + " |", "|---|" + "---|" * len(keys)]
+    md += ["| class | starts | sym.opt. | on ticks | " + " | ".join(cmp.names) + " |", "|---|" + "---|" * len(keys)]
     for cls, row in [*t.items(), ("all", {k: sum(r[k] for r in t.values()) for k in keys})]:
         md.append(f"| {cls} | " + " | ".join(str(row[k]) for k in keys) + " |")
     md.append("")
@@ -502,9 +507,11 @@ def write_compare_report(cmp, out_dir: str, argv: list[str]) -> dict:
                                                          + (" ..." if len(starts) > MAX_LISTED else "") if starts else ""))
         md.append("")
     no_tick = cmp.unsolved_without_tick_polygon()
-    md += ["## Starts no algorithm solves on this grid", "",
-           f"{len(no_tick)} start(s) have no invariant optimal polygon with tick vertices. An algorithm must not make "
-           "them worse: no collision, no min_sum violation. Properties violated there, per algorithm:", ""]
+    md += ["## Starts with no invariant optimal polygon on this grid", "",
+           f"{len(no_tick)} start(s) have no invariant optimal polygon with tick vertices: presumably no algorithm "
+           "solves them on this grid (`verify synthesize` decides it; at n = 4 it proves each of them unsolvable). An "
+           "algorithm must not make them worse: no collision, no min_sum violation. Properties violated there, per "
+           "algorithm:", ""]
     if no_tick:
         md += ["| start | class | " + " | ".join(cmp.names) + " |", "|---|---|" + "---|" * len(cmp.names)]
         md += [f"| {_fmt_start(p)} | {cls} | " + " | ".join(bad) + " |" for p, cls, bad in no_tick]
