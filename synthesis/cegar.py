@@ -348,6 +348,9 @@ def synthesize(problem: Problem, budget: Budget = Budget(), progress=None, clock
     passed: dict[tuple[int, ...], _Seen] = {}
     count = {"explorations": 0, "states": 0, "iterations": 0}
 
+    def out_of_time() -> bool:
+        return budget.seconds is not None and clock() - t0 > budget.seconds
+
     def done(verdict, choices=(), kept=None, reason=""):
         return Result(problem, verdict, choices, tuple(clauses if kept is None else kept), count["iterations"],
                       clock() - t0, count["explorations"], count["states"], reason, tuple(clauses), len(prior))
@@ -369,7 +372,7 @@ def synthesize(problem: Problem, budget: Budget = Budget(), progress=None, clock
 
         learn(prior)
         while True:
-            if budget.seconds is not None and clock() - t0 > budget.seconds:
+            if out_of_time():
                 return done(Solvability.UNKNOWN, reason=f"the time budget of {budget.seconds:g} s ran out")
             if budget.iterations is not None and count["iterations"] >= budget.iterations:
                 return done(Solvability.UNKNOWN, reason=f"the budget of {budget.iterations} iterations ran out")
@@ -387,6 +390,8 @@ def synthesize(problem: Problem, budget: Budget = Budget(), progress=None, clock
             found: list[Clause] = []
             unverified = []
             for s in problem.starts:
+                if out_of_time():  # one iteration over many starts can be long
+                    return done(Solvability.UNKNOWN, reason=f"the time budget of {budget.seconds:g} s ran out")
                 seen = passed.get(s)
                 if seen is not None and all(table.choice(k) == c for k, c in seen.used.items()):
                     continue
