@@ -52,7 +52,6 @@ GOALS = ("collision_free", "min_sum", "terminates", "reaches_optimum")
 # there is as good a counterexample as any: so a start is first explored up to these many states (the
 # pure-Python loop stops there), and completely only if no violation shows up (None: no limit).
 PROBES = (1_000, 10_000, 100_000, None)
-SCHEDULERS = ("async", "ssync", "fsync")
 
 
 @dataclass(frozen=True)
@@ -105,7 +104,8 @@ class Result:
         return len(self.learned) - self.prior
 
     def table(self):
-        return to_table(dict(self.choices), self.problem.n, self.problem.ticks) if self.choices else None
+        """SOLVABLE: the found algorithm (every view its runs look at; no entry: stay)."""
+        return to_table(dict(self.choices), self.problem.n, self.problem.ticks)
 
 
 class ChoiceTable:

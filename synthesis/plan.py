@@ -28,12 +28,12 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
+from model.algorithms.registry import Algorithm
+from model.algorithms.table import table_from_json
 from model.classes import classify
 from model.geometry import Ring
 from model.verdicts import Solvability
 from scheduler_explorer.explorer import ExploreSettings, explore_start
-from model.algorithms.registry import Algorithm
-from model.algorithms.table import table_from_json
 from synthesis.cegar import GOALS, Budget, Problem, Result, synthesize
 from synthesis.certificate import certificate, recheck
 
@@ -82,8 +82,7 @@ def verified(result: Result) -> Result:
     re-checks from its JSON; anything else is UNKNOWN, with the reason."""
     p = result.problem
     if result.verdict == Solvability.SOLVABLE:
-        table = table_from_json(result.table().to_json() if result.choices else
-                                {"format": "minsum-verify/algorithm-table@1", "ticks": p.ticks, "n": p.n, "entries": []})
+        table = table_from_json(result.table().to_json())  # from its file's form, as a user loads it
         settings = ExploreSettings(Algorithm("table:synthesised", (), table), "circle", p.scheduler, p.rigid, p.delta)
         for s in p.starts:
             e = explore_start(p.ticks, s, settings)

@@ -28,9 +28,7 @@ def write_decision(d, out_dir: str) -> dict:
     doc = decision_json(d)
     for r, row in zip(d.results, doc["results"]):
         if row["table"]:
-            write_json(os.path.join(out_dir, row["table"]), r.table().to_json() if r.choices else
-                       {"format": "minsum-verify/algorithm-table@1", "ticks": r.problem.ticks, "n": d.scope.n,
-                        "entries": []})
+            write_json(os.path.join(out_dir, row["table"]), r.table().to_json())
         elif row["certificate"]:
             write_json(os.path.join(out_dir, row["certificate"]), certificate(r))
     write_json(os.path.join(out_dir, "synthesis.json"), doc)
