@@ -166,6 +166,7 @@ def test_cli_unsolvable_certificate_rechecks(tmp_path):
     (["synthesize", "--n", "4", "--starts", "0,1,2"], "places 3 robots"),
     (["synthesize", "--n", "4", "--classes", "I4"], "no start is in scope"),
     (["synthesize", "--recheck", "no-such-file.json"], "no-such-file.json"),
+    (["check", "--n", "3", "--algorithm", "paper,repaired", "--solvability"], "without a list of algorithms"),
 ])
 def test_cli_bad_input_is_one_line_and_exit_2(argv, says, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)

@@ -299,6 +299,8 @@ def run(args, out, err) -> int:
         raise InputError(f"the segment length {seg} is not a multiple of 2n = {2 * n}")
     names = algorithm_names(args.algorithm)
     if len(names) > 1:
+        if args.solvability:  # it does not depend on the algorithm: one run says it for all of them
+            raise InputError("--solvability decides what any algorithm can do: run it without a list of algorithms")
         return _run_compare(args, out, err, n, ticks, seg, names)
     expect = load_expect(args.expect) if args.expect else None
     settings = settings_from_args(args, "circle")
