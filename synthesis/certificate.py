@@ -12,7 +12,9 @@ because its ``trace`` is then a run of that table violating ``property``.  The
 trace carries the smallest such table (only the moves of ``needs``; every other
 view stays), so ``verify replay`` replays it as it is.
 
-``recheck`` trusts nothing in the file but the semantics: it replays every
+``recheck`` trusts nothing in the file but the semantics: it checks that every
+trace's table is the table of its needs (so that the replay is a run of every
+table making those choices, null Looks and fairness included), replays every
 trace, derives the needs from the replayed run again (``cegar.literals_of``) and
 compares, checks that the run starts where the clause says (a run from a start outside
 the certificate's still gives single-step facts, learned while deciding another
@@ -32,7 +34,7 @@ from model.errors import InputError
 from scheduler_explorer.trace import ReplayError, replay
 from scheduler_explorer.semantics import initial_state
 from synthesis.cegar import Clause, Encoding, Result, facts_of, literals_of, state_key
-from synthesis.moves import choice_from_json, choice_json
+from synthesis.moves import choice_from_json, choice_json, to_table
 
 FORMAT = "minsum-verify/synthesis-certificate@1"
 
@@ -92,6 +94,9 @@ def recheck(cert) -> Recheck:
                     or (tr.get("ticks"), tr.get("n"), tr.get("scheduler"), tr.get("delta"), tr.get("rigid"))
                     != (m, n) + sem or tr.get("domain") != "circle"):
                 return _fail(f"clause {k}: its trace is not a run of the certificate's problem from its start", k)
+            if tr.get("table") != to_table(dict(needs), n, m).to_json():
+                # the run is replayed under its table: that table must make exactly the clause's choices
+                return _fail(f"clause {k}: its trace's table is not the table of its needs", k)
             try:
                 replay(tr)
             except (ReplayError, InputError) as e:

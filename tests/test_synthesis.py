@@ -104,6 +104,11 @@ def test_a_certificate_rechecks_and_a_tampered_one_does_not():
     tr = bad["clauses"][0]["trace"]
     tr["initial"] = [0, 2, 8, 11]
     assert "does not replay" in recheck(bad).problem or "not a run" in recheck(bad).problem
+    # a trace whose table makes another choice than its clause says is caught
+    other = copy.deepcopy(cert)
+    c = next(c for c in other["clauses"] if c["trace"]["table"]["entries"])
+    c["trace"]["table"]["entries"] = c["trace"]["table"]["entries"][1:]
+    assert "table of its needs" in recheck(other).problem
     # a clause that claims less than its run needs is caught
     lying = copy.deepcopy(cert)
     c = next(c for c in lying["clauses"] if c["needs"])
