@@ -60,6 +60,16 @@ def test_a_quiet_check_says_nothing_even_when_it_compiles(tmp_path):
     assert code == 1 and lines == [], lines
 
 
+# a numba event listener that records the name of every function it compiles (for both scripts below)
+_LISTENER = """
+names = []
+class Count(ev.Listener):
+    def on_start(self, e):
+        names.append(e.data["dispatcher"].py_func.__name__)
+    def on_end(self, e):
+        pass
+"""
+
 _WARM_THEN_COUNT = """
 import numba.core.event as ev
 from scheduler_explorer.loop_compiled import warm_up
@@ -67,13 +77,7 @@ from model.algorithms.registry import get_algorithm
 from scheduler_explorer.explorer import ExploreSettings
 from scheduler_explorer.sweep import run_sweep
 print(warm_up())
-names = []
-class Count(ev.Listener):
-    def on_start(self, e):
-        names.append(e.data["dispatcher"].py_func.__name__)
-    def on_end(self, e):
-        pass
-ev.register("numba:compile", Count())
+""" + _LISTENER + """ev.register("numba:compile", Count())
 for alg in ("paper", "bug-no-free-path", "bug-longer-arc"):
     for rigid, delta in ((True, 1), (False, 2)):
         s = ExploreSettings(get_algorithm(alg), rigid=rigid, delta=delta)
@@ -114,13 +118,7 @@ import sys
 import numba.core.event as ev
 sys.path.insert(0, sys.argv[1])
 import kernel_copy as K
-names = []
-class Count(ev.Listener):
-    def on_start(self, e):
-        names.append(e.data["dispatcher"].py_func.__name__)
-    def on_end(self, e):
-        pass
-with ev.install_listener("numba:compile", Count()):
+""" + _LISTENER + """with ev.install_listener("numba:compile", Count()):
     K.k_mix(12345)
 print(len(names))
 """
