@@ -26,7 +26,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
                     "with a certificate that 'verify synthesize --recheck' re-derives, or UNKNOWN when a budget ran "
                     "out.  Each class is decided jointly, then start by start where no joint table exists; every "
                     "start is also decided scaled by two on twice the ticks.",
-        epilog="example: verify synthesize --n 4 --classes I3 --out synth4/")
+        epilog="exit codes: 0 when it ran (the verdicts say what was decided), 2 for bad input; with --recheck, 0 "
+               "when the certificate re-derives UNSOLVABLE and 1 when it does not.  "
+               "example: verify synthesize --n 4 --classes I3 --out synth4/")
     p.add_argument("--n", type=robot_count, help="number of robots (at least 2)")
     p.add_argument("--ticks", type=positive_int, help="ticks of the circle (default 4n)")
     p.add_argument("--classes", metavar="C,C", help="only the starts of these classes (I1',I1'',I2,I3,I4,I5,I6)")
