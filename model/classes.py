@@ -22,6 +22,8 @@ from model.geometry import Ring
 from model.symmetry import reflections, robots_on_line, rotation_order, symmetry_group
 
 CLASSES = ("I1", "I2", "I3", "I4", "I5", "I6")
+# the classes as reports list them: I1 split by the number of optimal polygons (``Classification.subclass``)
+SUBCLASSES = ("I1'", "I1''", "I2", "I3", "I4", "I5", "I6")
 
 
 @dataclass(frozen=True)

@@ -24,7 +24,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
-from model.classes import Classification
+from model.classes import SUBCLASSES, Classification
 from model.symmetry import robots_on_line
 from proofs.verdict import ENUMERATION, EXPLORATION, SYNTHESIS, Z3
 from scheduler_explorer.properties import PROPERTY_NAMES
@@ -133,9 +133,9 @@ def _solvable(cls: str) -> Claim:
 def _solvability(cls: str) -> Claim:
     if cls in ("I3", "I6"):
         return Claim(f"solvable:{cls}", f"every {cls} start is unsolvable: no algorithm solves it (on the tick grid)",
-                     synthesis=(cls,), impossible=True)
+                     hypothesis=_in(cls), synthesis=(cls,), impossible=True)
     return Claim(f"solvable:{cls}", f"every {cls} start is solvable by some algorithm (on the tick grid)",
-                 synthesis=(cls,))
+                 hypothesis=_in(cls), synthesis=(cls,))
 
 
 CLAIMS: tuple[Claim, ...] = (
@@ -195,7 +195,7 @@ CLAIMS: tuple[Claim, ...] = (
     _solvable("I4"),
     _solvable("I5"),
     # the impossibility itself, next to its premise rows; in the ledger with --solvability only
-    *(_solvability(c) for c in ("I1'", "I1''", "I2", "I3", "I4", "I5", "I6")),
+    *(_solvability(c) for c in SUBCLASSES),
     Claim("l-3", "I1, unique optimum: the fixed polygon stays fixed while the candidate moves",
           classes=("I1'",), properties=("target_invariance",), narrower=_TARGETS_ONLY, z3=Z3Query(
               "I1 with |E'| = 1 (AsymU1dMinSumC): after the selected candidate moves any 0 < a <= d toward its "

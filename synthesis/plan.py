@@ -107,11 +107,14 @@ def decide(scope: Scope, budget: Budget, progress=None, clock=time.monotonic) ->
     ``progress(text)`` is told what is being decided."""
     results: list[Result] = []
     per_grid = []
+    # scaling a start by two keeps its symmetries and its extremal robots, so its class: classify once
+    by_class = classes_of(scope.starts, scope.ticks)
     for factor in ((1, 2) if scope.finer else (1,)):
         m = scope.ticks * factor
         got: dict[tuple[int, ...], Solvability] = {}
         learned: tuple = ()  # the runs learned so far on this grid: their facts hold for every problem on it
-        for cls, starts in classes_of([tuple(x * factor for x in s) for s in scope.starts], m).items():
+        for cls, originals in by_class.items():
+            starts = [tuple(x * factor for x in s) for s in originals]
             if factor == 1 or len(starts) == 1:
                 if progress:
                     progress(f"{cls} on {m} ticks: {len(starts)} start(s) jointly")
@@ -134,7 +137,8 @@ def decide(scope: Scope, budget: Budget, progress=None, clock=time.monotonic) ->
                 got[s] = r.verdict
         per_grid.append(got)
     verdicts = []
+    cls_of = {s: cls for cls, ss in by_class.items() for s in ss}
     for s in scope.starts:
         fine = per_grid[1][tuple(2 * x for x in s)] if scope.finer else None
-        verdicts.append(StartVerdict(s, classify(Ring(scope.ticks, s)).subclass, per_grid[0][s], fine))
+        verdicts.append(StartVerdict(s, cls_of[s], per_grid[0][s], fine))
     return Decision(scope, tuple(results), tuple(verdicts))

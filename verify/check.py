@@ -14,9 +14,9 @@ from dataclasses import dataclass, field, replace
 from fractions import Fraction
 
 from model.algorithms.registry import get_algorithm
-from model.classes import classify
+from model.classes import SUBCLASSES, classify
 from model.geometry import Segment, all_rings
-from model.verdicts import Verdict
+from model.verdicts import Solvability, Verdict
 from proofs import enumeration
 from proofs.registry import BY_ID, Z3_IDS
 from proofs.verdict import EXPLORATION, SYNTHESIS, Z3, ClaimResult
@@ -234,8 +234,7 @@ class CheckResult:
             row = out.setdefault(c.subclass, {"starts": 0, "solvable": 0})
             row["starts"] += 1
             row["solvable"] += int(c.solvable)
-        order = ["I1'", "I1''", "I2", "I3", "I4", "I5", "I6"]
-        return {k: out[k] for k in order if k in out}
+        return {k: out[k] for k in SUBCLASSES if k in out}
 
 
 def _z3_task(task, n, timeout) -> list:
@@ -410,9 +409,7 @@ def decide_claims(res: CheckResult, proofs: bool) -> list[LedgerRow]:
 def _synthesised(res: CheckResult, spec) -> ClaimResult:
     """A solvability claim decided by synthesis on both grids: refuted when a start of its classes gets the
     other verdict on either grid, holds when every start gets its verdict on both."""
-    from model.verdicts import Solvability
-
-    starts = [p for p, c in res.classifications.items() if c.subclass in spec.synthesis or c.cls in spec.synthesis]
+    starts = [p for p, c in res.classifications.items() if spec.hypothesis(c)]
     grids = f"{res.ticks} and {2 * res.ticks} ticks"
     scope = (f"{_scope(res, 'circle')}, every decision table of candidate moves (synthesis) for each of "
              f"{len(starts)} start(s) in {'/'.join(spec.synthesis)}, on {grids}")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from model.classes import SUBCLASSES
 from model.errors import InputError
 from model.geometry import parse_numbers, ring_from_numbers
 from model.verdicts import Solvability
@@ -47,7 +48,6 @@ def add_parser(sub) -> argparse.ArgumentParser:
 
 
 def _starts(args, n: int, m: int):
-    every = starts_for("circle", n, m)
     if args.starts:
         chosen = []
         for part in args.starts.split(";"):
@@ -56,29 +56,17 @@ def _starts(args, n: int, m: int):
             values = parse_numbers(part.strip())
             if len(values) != n:
                 raise InputError(f"--starts: {part.strip()} places {len(values)} robots, not {n}")
-            ring = ring_from_numbers(values, m)
-            chosen.append(_canonical_start(ring.positions, m, every))
+            # the sweep's representative of the start's class (``all_rings`` lists canonical forms)
+            chosen.append(ring_from_numbers(values, m).canonical().positions)
         return tuple(dict.fromkeys(chosen))
     if args.classes:
         want = [c.strip() for c in args.classes.split(",") if c.strip()]
-        known = ("I1'", "I1''", "I2", "I3", "I4", "I5", "I6")
         for c in want:
-            if c not in known:
-                raise InputError(f"--classes: unknown class {c!r} (known: {', '.join(known)})")
-        by = classes_of(every, m)
+            if c not in SUBCLASSES:
+                raise InputError(f"--classes: unknown class {c!r} (known: {', '.join(SUBCLASSES)})")
+        by = classes_of(starts_for("circle", n, m), m)
         return tuple(s for c in want for s in by.get(c, []))
-    return tuple(every)
-
-
-def _canonical_start(positions, m, every):
-    """The start of the sweep (``starts_for``) isometric to ``positions``."""
-    from scheduler_explorer.oracle import ring_canonical
-
-    want = ring_canonical(tuple(sorted(positions)), m)[0]
-    for s in every:
-        if ring_canonical(s, m)[0] == want:
-            return s
-    raise AssertionError("every configuration is isometric to a start of the sweep")
+    return tuple(starts_for("circle", n, m))
 
 
 def run(args, out, err) -> int:

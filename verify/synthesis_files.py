@@ -18,7 +18,6 @@ SCOPE_NOTE = ("discretised model: robots sit on ticks and are stopped only on ti
               "(certificate re-checked); neither is a statement about the continuous circle (docs/synthesis.md)")
 
 
-
 def _name(r) -> str:
     return f"m{r.problem.ticks}-" + r.problem.scope.replace(" ", "-").replace("'", "p").replace(",", "_")
 
