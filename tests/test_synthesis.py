@@ -257,3 +257,18 @@ def test_n4_ssync_verdicts_on_both_grids_are_pinned(tmp_path):
     assert counts == {("I1''", "SOLVABLE", "SOLVABLE"): 44, ("I2", "SOLVABLE", "SOLVABLE"): 3,
                       ("I3", "SOLVABLE", "SOLVABLE"): 9, ("I3", "UNSOLVABLE", "SOLVABLE"): 12,
                       ("I5", "SOLVABLE", "SOLVABLE"): 1, ("I6", "UNSOLVABLE", "UNSOLVABLE"): 3}
+
+
+def test_check_with_solvability_writes_its_rows_section_and_files(tmp_path):
+    """`verify check --solvability` (n = 3: every start solvable, in about a second): the solvable:* rows, the
+    report.md section, and the tables the ledger's evidence names."""
+    code, out, _ = _run(["check", "--n", "3", "--solvability", "--no-proofs", "--quiet", "--json",
+                         "--out", str(tmp_path)])
+    verdicts = {c["id"]: c["verdict"] for c in json.loads(out)["claims"]}
+    assert {k: v for k, v in verdicts.items() if k.startswith("solvable:")} == {
+        "solvable:I1'": "HOLDS", "solvable:I1''": "HOLDS", "solvable:I2": "HOLDS", "solvable:I3": "HOLDS",
+        "solvable:I4": "HOLDS", "solvable:I5": "HOLDS", "solvable:I6": "HOLDS"}
+    md = (tmp_path / "report.md").read_text()
+    assert "## Solvability by any algorithm" in md and "tables/m12-class-I2.json" in md
+    doc = json.loads((tmp_path / "synthesis" / "synthesis.json").read_text())
+    assert all((tmp_path / "synthesis" / r["table"]).is_file() for r in doc["results"])

@@ -23,6 +23,7 @@ from scheduler_explorer.properties import PROPERTY_NAMES
 from verify import __version__
 from verify.figures import circle_svg, contact_sheet, segment_svg, trace_frames
 from verify.jsonout import exact
+from verify.synthesis_files import decision_json, text as synthesis_text
 from model.verdicts import Verdict
 from proofs.enumeration import reached
 from proofs.verdict import ENUMERATION, EXPLORATION, STARTS_AS_EXAMPLES, SYNTHESIS, Z3
@@ -281,12 +282,10 @@ def write_report(res, out_dir: str, argv: list[str]) -> dict:
         md.append(f"| {k} | {row['starts']} | {row['solvable']} |")
     md.append("")
     if res.solvability is not None:
-        from verify.synthesis_files import decision_json, text
-
         md += ["## Solvability by any algorithm (`verify synthesize`)", "",
                "Each class jointly, then each start alone where no joint table exists; every start also scaled "
                "by two on twice the ticks. Tables (`--algorithm table:FILE`) and certificates (`verify synthesize "
-               "--recheck FILE`) are in `synthesis/`.", "", "```", text(decision_json(res.solvability)), "```", ""]
+               "--recheck FILE`) are in `synthesis/`.", "", "```", synthesis_text(decision_json(res.solvability)), "```", ""]
     written_traces: dict[str, str] = {}
     for c in res.claims:
         files = []
