@@ -16,6 +16,16 @@ many hours.  By default it runs a fixed subset: every STRIDE-th start of ``start
 times STRIDE, printed as extrapolations (marked ~); the subset is systematic, not random, so it is the
 same on every run.
 
+First, a cluster of as many workers as cores computes the algorithm's decisions for the classes of all
+165,288 starts (about 470 CPU seconds here), once, as the whole sweep needs; every run then gets that table
+before exploring.  The subset's runs visit the classes of many other starts: with a table of the subset's
+classes only (``--table subset``), every worker computes those again by itself, so the CPU time grows with
+k and the speed-up measures that duplication, not the cluster.  The extrapolation to all starts is the
+table once plus the subset's exploration STRIDE times.
+
+A probe first runs a fixed piece of the sweep (and a pure arithmetic loop) once alone and twice at once:
+how much a second process adds on this machine, whatever Dask does.
+
 It reports per k: starts, reduced states, the starts that hit the state bound (their unfound violations
 are UNKNOWN, never HOLDS), wall time of the decision table of all classes and of the whole sweep, the
 speed-up over one worker, and the peak resident memory (getrusage maxrss) of every worker process and of
@@ -117,7 +127,22 @@ class Cluster:
         return False
 
 
-def run_one(k: int, settings, starts, quiet: bool) -> dict:
+def class_table(settings, n: int, ticks: int, everything):
+    """The decisions of every class, computed once by a cluster of as many workers as cores: (table, wall s,
+    worker CPU s)."""
+    from scheduler_explorer.parallel import _cpu_seconds
+    from scheduler_explorer.settings import requested_loop
+    from scheduler_explorer.sweep import settings_key
+
+    key = dict(settings_key(settings), loop=requested_loop(None), n=n)  # as run_sweep keys its tasks
+    with tempfile.TemporaryDirectory(prefix="bench-dask-") as workdir, Cluster(os.cpu_count() or 1, workdir) as c:
+        with make_mapper(1, "dask", c.address) as mp:
+            t0 = time.perf_counter()
+            table = mp.class_table(key, ticks, True, everything)
+            return table, time.perf_counter() - t0, sum(mp.client.run(_cpu_seconds).values())
+
+
+def run_one(k: int, n: int, ticks: int, settings, starts, quiet: bool, table=None) -> dict:
     with tempfile.TemporaryDirectory(prefix="bench-dask-") as workdir, Cluster(k, workdir) as cluster:
         t0 = time.perf_counter()
         last = [t0]
@@ -128,8 +153,8 @@ def run_one(k: int, settings, starts, quiet: bool) -> dict:
                 last[0] = now
                 print(f"  k={k}: {done}/{total} starts, {now - t0:.0f} s", file=sys.stderr, flush=True)
 
-        with make_mapper(1, "dask", cluster.address) as mp:
-            result = run_sweep(N, TICKS, settings, mapper=mp.map, with_traces=True, starts=starts, progress=progress)
+        with make_mapper(1, "dask", cluster.address, table=table) as mp:
+            result = run_sweep(n, ticks, settings, mapper=mp.map, with_traces=True, starts=starts, progress=progress)
             stats = dict(mp.stats)
         wall = time.perf_counter() - t0
         used = cluster.worker_usage()
@@ -140,19 +165,62 @@ def run_one(k: int, settings, starts, quiet: bool) -> dict:
         "transitions": result.total_transitions,
         "bound_hit": sum(not s.complete for s in result.starts),
         "verdicts": {Verdict(v).word: c for v, c in sorted(verdicts.items())},
-        "table_classes": stats.get("classes"), "table_s": stats.get("table_seconds"), "wall_s": wall,
+        "table_classes": stats.get("classes"), "table_s": stats.get("table_seconds"),
+        "table_cpu_s": stats.get("table_cpu_seconds"), "wall_s": wall,
         "worker_peak_mib": {w: u[0] for w, u in used.items()}, "worker_cpu_s": sum(u[1] for u in used.values()),
         "client_peak_mib": usage()[0], "load": load,
         "fingerprint": [(s.positions, s.states, s.transitions, s.complete, s.verdicts) for s in result.starts],
     }
 
 
+PROBE_STRIDE = 2000  # the probe's own subset: every 2000th start (83 starts), a few seconds of CPU
+_PROBE_SWEEP = (
+    "import resource, sys\n"
+    "sys.path.insert(0, sys.argv[1])\n"
+    "from model.algorithms.registry import get_algorithm\n"
+    "from scheduler_explorer.explorer import ExploreSettings\n"
+    "from scheduler_explorer.sweep import run_sweep, starts_for\n"
+    "starts = starts_for('circle', 8, 32)[::int(sys.argv[2])]\n"
+    "r0 = resource.getrusage(resource.RUSAGE_SELF)\n"
+    "run_sweep(8, 32, ExploreSettings(get_algorithm('paper')), starts=starts, with_traces=False)\n"
+    "r1 = resource.getrusage(resource.RUSAGE_SELF)\n"
+    "print(r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime)\n"
+)
+# integer arithmetic only: no memory traffic, so a slowdown here is two processes sharing one core's pipeline
+_PROBE_ALU = "import time\nt = time.process_time()\nx = 0\nfor i in range(30_000_000):\n    x ^= i * 7\nprint(time.process_time() - t)\n"
+
+
+def core_probe() -> dict[str, tuple[float, float]]:
+    """How much work two processes get done at once on this machine, against one alone: for the sweep's own
+    workload and for pure arithmetic, the CPU seconds of one copy alone and of the slower of two concurrent
+    copies.  A second worker adds ``2 * alone / together - 1`` of a worker; on a machine whose two cores are
+    one physical core's hyperthreads (a VM cannot tell from lscpu), that is well below 1."""
+    out = {}
+    for name, argv in (("sweep", ["-c", _PROBE_SWEEP, str(ROOT), str(PROBE_STRIDE)]), ("arithmetic", ["-c", _PROBE_ALU])):
+        _copies(argv, 1)  # numba's cache and the page cache warm, so neither measurement pays for them
+        out[name] = (_copies(argv, 1), _copies(argv, 2))
+    return out
+
+
+def _copies(argv: list[str], copies: int) -> float:
+    """Run ``copies`` copies of ``python ARGV`` at once; the largest CPU seconds one of them prints."""
+    procs = [subprocess.Popen([sys.executable, *argv], stdout=subprocess.PIPE, text=True) for _ in range(copies)]
+    return max(float(p.communicate()[0]) for p in procs)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--n", type=int, default=N, help=f"robots (default {N}; smaller ones for a quick try)")
+    ap.add_argument("--ticks", type=int, default=TICKS, help=f"ticks (default {TICKS})")
     ap.add_argument("--workers", type=int, nargs="+", default=list(WORKER_COUNTS), help="worker counts k to run")
     ap.add_argument("--stride", type=int, default=STRIDE, help="every STRIDE-th start (1: all of them)")
     ap.add_argument("--max-states", type=int, help="state bound per start (default: the explorer's)")
     ap.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    ap.add_argument("--table", choices=("all", "subset"), default="all",
+                    help="the decision table every run gets before exploring: of all classes, computed once, as the "
+                         "whole sweep needs (default), or of the subset's starts only, by each run (each worker then "
+                         "computes the classes its runs visit again by itself, so the CPU time grows with k)")
+    ap.add_argument("--no-probe", action="store_true", help="skip the probe of how two processes share this machine")
     args = ap.parse_args(argv)
 
     from scheduler_explorer.loop_compiled import COMPILE_NOTICE, warm_up
@@ -162,23 +230,43 @@ def main(argv=None) -> int:
     settings = ExploreSettings(get_algorithm("paper"))
     if args.max_states:
         settings = ExploreSettings(settings.algorithm, max_states=args.max_states)
-    everything = starts_for("circle", N, TICKS)
+    everything = starts_for("circle", args.n, args.ticks)
     starts = everything[::args.stride]
-    print(f"n = {N} at {TICKS} ticks: {len(everything):,} starts; this run: every {args.stride}th, "
-          f"{len(starts):,} starts; state bound {settings.max_states:,}; {os.cpu_count()} cores")
+    print(f"n = {args.n} at {args.ticks} ticks: {len(everything):,} starts; this run: every {args.stride}th, "
+          f"{len(starts):,} starts; state bound {settings.max_states:,}; {os.cpu_count()} cores; decision table "
+          f"of {'all classes' if args.table == 'all' else 'the subset only'}")
+    if not args.no_probe:
+        for name, (alone, together) in core_probe().items():
+            print(f"two processes at once ({name}): {alone:.2f} CPU s alone, {together:.2f} CPU s each together: "
+                  f"a second process adds {2 * alone / together - 1:.2f} of one")
+    table, t_wall, t_cpu = None, 0.0, 0.0  # the table of all classes, and what it cost (in the totals once)
+    if args.table == "all":
+        table, t_wall, t_cpu = class_table(settings, args.n, args.ticks, everything)
+        print(f"decision table of all {len(table.facts):,} classes: {t_wall:.1f} s wall on {os.cpu_count()} workers, "
+              f"{t_cpu:.1f} s of worker CPU (computed once; every run below gets it before exploring)")
     rows = []
     for k in args.workers:
-        rows.append(run_one(k, settings, starts, args.quiet))
+        rows.append(run_one(k, args.n, args.ticks, settings, starts, args.quiet, table))
     one = next((r["wall_s"] for r in rows if r["workers"] == 1), None)  # the speed-ups are over k = 1
+
+    def whole(r, field):
+        """All starts: the subset's exploration times STRIDE (a table of all classes, computed once above, is
+        counted there; a table of the subset's classes is part of the exploration's clock and scales too)."""
+        return (r[field] - (r["table_s"] if field == "wall_s" else r["table_cpu_s"])) * args.stride
+
     ex = " (extrapolated: times the stride)" if args.stride > 1 else ""
-    print(f"\n{'k':>2} {'starts':>7} {'states':>11} {'at bound':>8} {'table s':>8} {'wall s':>8} {'speed-up':>8} "
-          f"{'worker CPU s':>12} {'worker peak MiB':>15} {'client MiB':>10} {'load':>5}   all starts{ex}")
+    one_x = next((r["wall_s"] - r["table_s"] for r in rows if r["workers"] == 1), None)
+    print(f"\n{'k':>2} {'starts':>7} {'states':>11} {'at bound':>8} {'table s':>8} {'explore s':>9} {'wall s':>8} "
+          f"{'speed-up':>8} {'explore speed-up':>16} {'worker CPU s':>12} {'worker peak MiB':>15} {'client MiB':>10} "
+          f"{'load':>5}   all starts{ex}")
     for r in rows:
         speed = f"{one / r['wall_s']:.2f}" if one else "-"
+        x = r["wall_s"] - r["table_s"]
+        xspeed = f"{one_x / x:.2f}" if one_x else "-"
         print(f"{r['workers']:>2} {r['starts']:>7,} {r['states']:>11,} {r['bound_hit']:>8} {r['table_s']:>8.1f} "
-              f"{r['wall_s']:>8.1f} {speed:>8} {r['worker_cpu_s']:>12.1f} {max(r['worker_peak_mib'].values()):>15,.0f} "
-              f"{r['client_peak_mib']:>10,.0f} {r['load']:>5.1f}   {'~' if ex else ''}{r['wall_s'] * args.stride / 3600:.2f} h wall, "
-              f"{'~' if ex else ''}{r['worker_cpu_s'] * args.stride / 3600:.2f} h of worker CPU")
+              f"{x:>9.1f} {r['wall_s']:>8.1f} {speed:>8} {xspeed:>16} {r['worker_cpu_s']:>12.1f} {max(r['worker_peak_mib'].values()):>15,.0f} "
+              f"{r['client_peak_mib']:>10,.0f} {r['load']:>5.1f}   {'~' if ex else ''}{(whole(r, 'wall_s') + t_wall) / 3600:.2f} h wall, "
+              f"{'~' if ex else ''}{(whole(r, 'worker_cpu_s') + t_cpu) / 3600:.2f} h of worker CPU")
     for r in rows:
         print(f"k={r['workers']}: verdicts {r['verdicts']}; worker peaks (MiB) "
               + ", ".join(f"{w} {v:,.0f}" for w, v in r["worker_peak_mib"].items()))

@@ -34,8 +34,8 @@ Backends:
   whole decision table for ``table:FILE``) go to each worker once, not
   with every task.  Each result is released as soon as it is received, so
   a sweep of 165,288 starts (8 @ 32) does not pile its results up in the
-  workers' memory; ``stats`` says how many classes the table had and how
-  long it took (bench/bench_dask.py).
+  workers' memory; ``stats`` says how many classes the table had, how
+  long it took and the workers' CPU seconds up to then (bench/bench_dask.py).
 
 Why Dask and not Ray: Dask's distributed scheduler is pure Python and
 installs from PyPI with pip alone (``dask[distributed]``, the optional
@@ -54,6 +54,7 @@ import multiprocessing
 import os
 import time
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import dataclass
 
 from model.errors import InputError
 
@@ -65,14 +66,20 @@ _TABLE: dict | None = None
 _INSTALLED: set = set()
 
 
-def make_mapper(jobs: int = 1, backend: str = "process", address: str | None = None, chunksize: int | None = None):
-    """A context manager with ``map(fn, iterable)``; see the module docstring."""
+def make_mapper(jobs: int = 1, backend: str = "process", address: str | None = None, chunksize: int | None = None,
+                table: ClassTable | None = None):
+    """A context manager with ``map(fn, iterable)``; see the module docstring.  ``table`` (Dask only): a
+    decision table computed before (``DaskMapper.class_table``), broadcast instead of one of the sweep's own
+    starts; a sweep of a subset of starts visits the classes of many others, which each worker would
+    otherwise compute again by itself."""
     if jobs < 1:
         raise InputError(f"--jobs must be at least 1, got {jobs}")
     if backend not in BACKENDS:
         raise InputError(f"unknown backend '{backend}' (known: {', '.join(BACKENDS)})")
     if backend == "dask":
-        return DaskMapper(jobs, address, chunksize)
+        return DaskMapper(jobs, address, chunksize, table)
+    if table is not None:
+        raise InputError("a precomputed decision table is for the dask backend (a process pool shares its own by fork)")
     if jobs == 1:
         return SerialMapper()
     return ProcessMapper(jobs, chunksize)
@@ -280,12 +287,25 @@ def _set_table(table) -> None:
     _TABLE = table
 
 
+@dataclass(frozen=True)
+class ClassTable:
+    """Decisions and D* of configuration classes ({canonical positions: facts}) for one sweep's settings."""
+
+    settings: str  # ``_settings_of`` the sweep's key and ticks
+    facts: dict
+
+
+def _settings_of(key: dict, ticks: int) -> str:
+    return repr((sorted(key.items()), ticks))
+
+
 class DaskMapper:
     """A Dask distributed client (given address) or a local cluster; see the module docstring."""
 
     backend = "dask"
 
-    def __init__(self, jobs: int = 1, address: str | None = None, chunksize: int | None = None):
+    def __init__(self, jobs: int = 1, address: str | None = None, chunksize: int | None = None,
+                 table: ClassTable | None = None):
         try:
             from dask.distributed import Client, LocalCluster
         except ImportError:
@@ -293,6 +313,7 @@ class DaskMapper:
 
         self.jobs = jobs
         self.chunksize = chunksize
+        self.table = table
         self._cluster = None
         self.client = None
         if address is None:
@@ -351,20 +372,36 @@ class DaskMapper:
             if left:
                 self.client.cancel(left)
 
+    def class_table(self, key: dict, ticks: int, with_traces: bool, starts) -> ClassTable:
+        """The algorithm's decisions and D* for the classes of ``starts``, computed by the workers in parallel
+        and merged here."""
+        from dask.distributed import as_completed
+
+        starts = list(starts)
+        wchunks = [(key, ticks, with_traces, ch)
+                   for ch in _chunks(starts, max(1, len(starts) // (8 * self.n_workers) or 1))]
+        table: dict = {}
+        for f in as_completed(self.client.map(_class_facts_chunk, wchunks, pure=False)):
+            table.update(f.result())
+        return ClassTable(_settings_of(key, ticks), table)
+
     def _sweep_futures(self, fn, items, size):
         """The decision table of all classes first (in parallel, merged here, sent once to every worker),
         then the exploration: one task per chunk of starts, whose settings travel once per worker."""
-        from dask.distributed import as_completed
-
         t0 = time.perf_counter()
         groups = list(_sweep_groups(items).values())
-        table: dict = {}
-        for key, ticks, with_traces, starts in groups:
-            wchunks = [(key, ticks, with_traces, ch)
-                       for ch in _chunks(starts, max(1, len(starts) // (8 * self.n_workers) or 1))]
-            for f in as_completed(self.client.map(_class_facts_chunk, wchunks, pure=False)):
-                table.update(f.result())
-        self.stats.update(classes=len(table), table_seconds=time.perf_counter() - t0)
+        if self.table is not None:
+            for key, ticks, _, _ in groups:
+                if _settings_of(key, ticks) != self.table.settings:
+                    # a cache of another algorithm's decisions would change the verdicts, not just the time
+                    raise InputError("the precomputed decision table was made for other settings or ticks")
+            table = self.table.facts
+        else:
+            table = {}
+            for key, ticks, with_traces, starts in groups:
+                table.update(self.class_table(key, ticks, with_traces, starts).facts)
+        self.stats.update(classes=len(table), table_seconds=time.perf_counter() - t0,
+                          table_cpu_seconds=sum(self.client.run(_cpu_seconds).values()))
         # a list of one: a scattered dict would become one piece of data per key
         table_f = self.client.scatter([table], broadcast=True)[0]
         del table  # the workers have it; this process needs no copy
@@ -377,6 +414,14 @@ class DaskMapper:
             futures += self.client.map(_run_sweep_chunk, [fn] * len(chunks), [head] * len(chunks), chunks,
                                        table=table_f, tag=tag, pure=False)
         return futures
+
+
+def _cpu_seconds() -> float:
+    """This worker process's CPU seconds so far (``DaskMapper.stats``: what the decision table cost)."""
+    import resource
+
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_utime + r.ru_stime
 
 
 def _run_sweep_chunk(fn, head, starts, table=None, tag=None):

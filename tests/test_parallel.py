@@ -149,6 +149,29 @@ def test_dask_by_address_is_identical_and_keeps_no_result_it_gave(fast_4_16):
             got.close()
 
 
+def test_dask_precomputed_table_of_all_classes_changes_no_verdict(fast_4_16):
+    """A subset's sweep given the table of all classes (bench/bench_dask.py): the subset's results are those
+    of the whole sweep, the workers' CPU up to the exploration is measured, and a table made for other
+    settings or ticks is refused rather than used as a cache of the wrong decisions."""
+    distributed = pytest.importorskip("dask.distributed")
+    everything = starts_for("circle", 4, 16)
+    subset = everything[::7]
+    key = dict(sweep_mod.settings_key(FAST), loop="auto", n=4)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl:
+        with make_mapper(1, "dask", cl.scheduler_address) as mp:
+            table = mp.class_table(key, 16, True, everything)
+        assert len(table.facts) == 72
+        with make_mapper(1, "dask", cl.scheduler_address, table=table) as mp:
+            r = run_sweep(4, 16, FAST, mapper=mp.map, with_traces=True, starts=subset)
+            assert mp.stats["classes"] == 72 and mp.stats["table_cpu_seconds"] > 0
+        with make_mapper(1, "dask", cl.scheduler_address, table=table) as mp:
+            with pytest.raises(InputError, match="other settings"):
+                run_sweep(4, 20, FAST, mapper=mp.map, starts=[(0, 1, 2, 3)])
+    assert r.starts == [s for s in fast_4_16.starts if s.positions in set(subset)]
+    with pytest.raises(InputError, match="dask backend"):
+        make_mapper(2, table=table)
+
+
 def test_a_sweep_chunk_gets_its_settings_once():
     key = dict(sweep_mod.settings_key(FAST), loop="auto", n=3)
     starts = starts_for("circle", 3, 12)
