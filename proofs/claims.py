@@ -20,8 +20,8 @@ from model.costs import anchored_cost
 from model.symmetry import mirror_index, robots_on_line, rotation_classes
 from proofs import recheck as rc
 from proofs.registry import BY_ID, Z3_IDS
-from proofs.encoding import (HALF, AnchoredRoutes, AssignmentStart, Bijection, Move, exists_optimal, in_grid, not_optimal,
-                             num, plan_misses, start, value)
+from proofs.encoding import (HALF, AnchoredRoutes, AssignmentStart, Bijection, Move, in_grid, num, optimal, plan_misses,
+                             start, value)
 
 
 @dataclass
@@ -36,6 +36,9 @@ class Query:
     extract: Callable[[int, z3.ModelRef], dict]
     recheck: Callable[[int, dict], tuple]
     premise: list | None = None  # the claim's hypothesis alone: unsat means the claim holds vacuously
+    # The hypothesis split as the cases are (``single``): the premise holds iff premise + [w] does for some w.
+    # Unsplit, deciding the premise of thm-main:I3:premise took most of its time at n = 7.
+    premise_split: list = field(default_factory=list)
     # A weaker negation may be tried first: its unsat proves the claim, but its model may not be a
     # counterexample; then the exact query ``fallback()`` decides.
     fallback: Callable[[], "Query"] | None = None
@@ -52,7 +55,7 @@ MOVE_PARAMS = {"arith.solver": 2}
 def single(assertions, extract, recheck, premise=None, params=None, split=()) -> "Query":
     """One case, or one per assertion of ``split`` (a disjunction that loses nothing, see _symmetric_start)."""
     cases = [assertions + [w] for w in split] if split else [assertions]
-    return Query(cases, lambda case, m: extract(m), recheck, premise, params=dict(params or {}))
+    return Query(cases, lambda case, m: extract(m), recheck, premise, params=dict(params or {}), premise_split=list(split))
 
 
 QUERIES: dict[str, Callable[[int], Query]] = {}
@@ -276,8 +279,13 @@ def _symmetric_start(n, kind):
     """
     S, cons = start(n)
     if kind == "line":
-        return S, cons, [S.refl(0), S.refl(1)] if n % 2 == 0 else [S.refl(0)]
+        return S, cons, [S.refl(k) for k in _line_types(n)]
     return S, cons, [S.rot(n // p) for p in _primes(n)]
+
+
+def _line_types(n):
+    """The reflection types some line of symmetry can be given by relabelling (``_symmetric_start``)."""
+    return (0, 1) if n % 2 == 0 else (0,)
 
 
 def _prime_rotation(S):
@@ -389,65 +397,79 @@ def obs_rot_no_unique(n):
                   cons + [S.classes["I4"]], split=wlog)
 
 
-def _invariant_optimal(S):
-    """Some n-gon (rotation theta free in [0, 1/n)) is invariant under the whole symmetry group and optimal."""
-    n = S.n
-    theta, B = z3.Real("theta"), Bijection(n, "pi")
-    return theta, z3.And(theta >= 0, theta < Fraction(1, n), S.invariant(theta, 0, Fraction(1, n)),
-                         exists_optimal(S, theta, 0, Fraction(1, n), B))
+def _mirror_polygons(S, k):
+    """The two n-gons that the reflection of type k maps onto itself, as (vertex, lo, hi); S from ``start`` (p_0 = 0).
+
+    The reflection is x -> p_k - x; it maps {v + s/n} onto itself iff 2v - p_k is a multiple of 1/n, i.e. iff
+    v = p_k/2 + t/(2n) (mod 1/n) for t = 0 or 1, and v, v + 1/n give the same n-gon.
+    """
+    return [(S.p[k] / 2 + Fraction(t, 2 * S.n), Fraction(t, 2 * S.n), HALF + Fraction(t, 2 * S.n)) for t in (0, 1)]
+
+
+def _invariant_optimal_query(n, hypothesis, test):
+    """Negation "the hypothesis holds and some n-gon invariant under the whole symmetry group is optimal".
+
+    The hypothesis has a line of symmetry, so (``_symmetric_start``) WLOG one of type k in ``_line_types(n)``.
+    Every n-gon invariant under the group is invariant under that reflection, hence one of its two
+    ``_mirror_polygons``; and a free rotation theta in [0, 1/n) chooses nothing but the n-gon.  So the
+    negation with theta free is the disjunction of these cases, one per (k, t), with invariance and
+    optimality (``encoding.optimal``) at the vertex term.  (With theta free and a Boolean bijection matrix,
+    lemma-8 and thm-main:I3:premise took 17 s and 49 s at n = 8; tests/test_proofs.py compares both forms.)
+    """
+    S, cons = start(n)
+    cases, vertex = [], []
+    for k in _line_types(n):
+        for v, lo, hi in _mirror_polygons(S, k):
+            cases.append(cons + hypothesis(S) + [S.refl(k), S.invariant(v, lo, hi), optimal(S, v, lo, hi)])
+            vertex.append(v)
+
+    def extract(case, m):
+        return {"x": _xs(S, m), "theta": value(m, vertex[case]) % Fraction(1, n)}
+
+    return Query(cases, extract, lambda n_, v: rc.check_class(n_, v, test), cons + hypothesis(S),
+                 premise_split=[S.refl(k) for k in _line_types(n)])
 
 
 @encodes("lemma-8")
 def lemma8(n):
-    S, cons, wlog = _symmetric_start(n, "line")
-    theta, inv = _invariant_optimal(S)
-    empty = z3.Or([S.refl(k) for k in range(n) if not any(S.on_line(i, k) for i in range(n))])
+    def hypothesis(S):
+        return [S.lines == 1, z3.Or([S.refl(k) for k in range(n) if not any(S.on_line(i, k) for i in range(n))])]
 
     def test(ring, c):
         if c.lines_of_symmetry == 1 and not robots_on_line(ring, c.reflections[0]) and c.invariant_optimal_polygons:
             return f"single line through no robot, yet optimal invariant polygon(s) {c.invariant_optimal_polygons}"
         return None
 
-    return single(cons + [S.lines == 1, empty, inv], *_static(S, test, {"theta": theta}),
-                  cons + [S.lines == 1, empty], split=wlog)
+    return _invariant_optimal_query(n, hypothesis, test)
 
 
 def _unsolvable(cls):
     def build(n):
-        S, cons, wlog = _symmetric_start(n, "line")  # I3 and I6 have a line of symmetry
-        theta, inv = _invariant_optimal(S)
-
         def test(ring, c):
             if c.cls == cls and c.invariant_optimal_polygons:
                 return (f"an {cls} start with optimal polygon(s) {c.invariant_optimal_polygons} invariant under its "
                         f"symmetry group: the symmetric-execution argument does not apply")
             return None
 
-        return single(cons + [S.classes[cls], inv], *_static(S, test, {"theta": theta}), cons + [S.classes[cls]],
-                      split=wlog)
+        return _invariant_optimal_query(n, lambda S: [S.classes[cls]], test)  # I3 and I6 have a line of symmetry
     return build
 
 
 def _solvable(cls):
-    def build(n, order_only=True):
+    def build(n):
         kind = {"I1": None, "I4": "rotation"}.get(cls, "line")  # I2 and I5 have a line of symmetry
         S, cons, wlog = _symmetric_start(n, kind) if kind else (*start(n), ())
         if cls in ("I1", "I4"):  # no reflection: instantiate at the n-gons through robots
             cands = [(z3.BoolVal(True), S.p[i], 0, 1) for i in range(n)]
         else:  # the reflection of type k present leaves exactly these two n-gons invariant
-            cands = [(S.refl(k), S.p[k] / 2 + Fraction(t, 2 * n), Fraction(t, 2 * n), HALF + Fraction(t, 2 * n))
-                     for k in range(n) for t in (0, 1)]
-        none = [z3.Implies(g, z3.Not(z3.And(S.invariant(v, lo, hi), z3.Not(not_optimal(S, v, lo, hi, order_only)))))
-                for g, v, lo, hi in cands]
+            cands = [(S.refl(k), v, lo, hi) for k in range(n) for v, lo, hi in _mirror_polygons(S, k)]
+        none = [z3.Implies(g, z3.Not(z3.And(S.invariant(v, lo, hi), optimal(S, v, lo, hi)))) for g, v, lo, hi in cands]
 
         def test(ring, c):
             return f"an {cls} start with no optimal polygon invariant under its symmetry group" if (
                 c.cls == cls and not c.invariant_optimal_polygons) else None
 
-        q = single(cons + [S.classes[cls]] + none, *_static(S, test), cons + [S.classes[cls]], split=wlog)
-        if order_only:
-            q.fallback = lambda: build(n, False)
-        return q
+        return single(cons + [S.classes[cls]] + none, *_static(S, test), cons + [S.classes[cls]], split=wlog)
     return build
 
 
@@ -512,7 +534,7 @@ def obs_endpoint(n):
 def _dynamic(n, start_cond, movers_of, routine, exclude_ext=False, arrive=False, kind="polygon"):
     S, cons = start(n)
     routes = AnchoredRoutes(S, 0, exclude_ext)
-    mv, extra = movers_of(S)
+    mv, extra, split = movers_of(S)
     M = Move(routes, mv, arrive=arrive)
     A = M.after
     if kind == "l-4":
@@ -530,12 +552,28 @@ def _dynamic(n, start_cond, movers_of, routine, exclude_ext=False, arrive=False,
         return {"x": _xs(S, m), "movers": M.extract(m)}
 
     return single(premise + [violation], extract, lambda n_, v: rc.check_move(n_, v, routine, kind), premise,
-                  MOVE_PARAMS)
+                  MOVE_PARAMS, split=split)
 
 
-def _one_mover(S):
-    mv = [z3.Bool(f"m{r}") for r in range(S.n)]
-    return mv, [z3.PbEq([(b, 1) for b in mv], 1)]
+# Each mover rule returns (movers, constraints, split).  ``_pair``'s split is one case per robot r in which only
+# r and its mirror image -r may move; its constraints put the movers in one such set, so the cases lose
+# nothing.  Whole, lem:n-robots at n = 8 took 2 s in a fresh process and over 60 s after l-3 and l-4 (Z3's
+# search depends on what the process built and solved before); split, 3 s after them.
+
+
+def _one_mover(S, mirror_free=True):
+    """One robot moves; ``mirror_free``: WLOG robot 1 .. n/2.
+
+    The mirror x -> -x with robot j relabelled -j mod n keeps p_0 = 0 and the cyclic order, and every notion
+    of these queries (classes, D_i, views = the smaller of V+ and V-, the route and its tie rule in the mover's
+    frame, the frame being the adversary's, plan_misses at the n-gon through 0) commutes with it; so a
+    counterexample moving robot r mirrors to one moving -r, and robot 0 (at its own target) never moves.
+    Measured side by side (load average 10): l-8 at n = 7 in 38 s instead of 57 s.  (Split into one case per
+    mover instead, l-3, l-4 and l-8 took longer.)
+    """
+    n = S.n
+    mv = [z3.Bool(f"m{r}") for r in range(n)]
+    return mv, [z3.PbEq([(b, 1) for b in mv], 1)] + ([z3.Or(mv[1:n // 2 + 1])] if mirror_free else []), ()
 
 
 def _pair(pending):
@@ -550,7 +588,8 @@ def _pair(pending):
                     cons.append(z3.Not(z3.And(mv[r], mv[q])))
             if not pending:
                 cons.append(mv[r] == mv[(-r) % n])
-        return mv, cons
+        split = [z3.And([z3.Not(mv[q]) for q in range(n) if q not in (r, (-r) % n)]) for r in range(n // 2 + 1)]
+        return mv, cons, split
     return movers
 
 
@@ -563,7 +602,7 @@ def _rot_class(pending):
         for r in range(n):
             member = z3.Or([z3.And(pick[j], S.rot(r - j)) for j in range(n)])
             cons.append(z3.Implies(mv[r], member) if pending else mv[r] == member)
-        return mv, cons
+        return mv, cons, ()  # fast whole (about 2 s at n = 8)
     return movers
 
 

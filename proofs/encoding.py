@@ -35,10 +35,12 @@ Conventions (every claim uses exactly these):
   same counter-clockwise, V(i) = lexicographic min; lexicographic order of
   real tuples is a nested Or/And.
 * A polygon is given by one vertex v (a term); its vertices are v + s/n.
-  Cost of robot j to vertex s is ``arc(v + s/n - p_j)``.  A bijection is an
-  n x n Boolean permutation matrix (each row and column exactly one), so
-  "some bijection costs <= c" is existential over ALL bijections; "every
-  bijection costs > c" is a conjunction over all n! permutations.
+  Cost of robot j to vertex s is ``arc(v + s/n - p_j)``.  The cheapest of
+  ALL n! bijections onto a polygon is the cheapest of the n that keep the
+  cyclic order (``cyclic_costs``), so "some bijection costs <= c" is a
+  disjunction of n sums and "every bijection costs > c" a conjunction of n.
+  Where the bijection itself is the unknown (Result r-1 on the segment), it
+  is an n x n Boolean permutation matrix, ``Bijection``.
 * The reference algorithm (``model.algorithms.circle.plan`` with
   ``resolve_options()`` defaults) for one move, see ``AnchoredRoutes`` and
   ``plan_misses``.
@@ -48,7 +50,6 @@ from __future__ import annotations
 
 from fractions import Fraction
 from functools import cached_property
-from itertools import permutations
 from math import ceil, floor
 
 import z3
@@ -308,32 +309,32 @@ class Bijection:
         return [next(s for s in range(self.n) if truth(model, self.b[j][s])) for j in range(self.n)]
 
 
-def all_costs(A) -> list:
-    """Cost of every one of the n! bijections for the arc matrix A."""
-    n = len(A)
-    return [z3.Sum([A[j][pi[j]] for j in range(n)]) for pi in permutations(range(n))]
+def cyclic_costs(A) -> list:
+    """Cost of the n bijections that keep the cyclic order (robot j -> vertex (c + j) mod n), for the arc matrix A.
 
-
-def exists_optimal(c: Config, v, vlo, vhi, bij: Bijection) -> z3.BoolRef:
-    """The n-gon through v has a bijection (``bij``, free) of cost <= D* (the paper's optimal polygon)."""
-    return z3.And(bij.constraints() + [bij.cost(c.poly_arcs(v, vlo, vhi)) <= c.Dstar])
-
-
-def dihedral_costs(A) -> list:
-    """Cost of the 2n bijections that keep or reverse the cyclic order (robot j -> vertex c +- j)."""
-    n = len(A)
-    return [z3.Sum([A[j][(c + sg * j) % n] for j in range(n)]) for sg in (1, -1) for c in range(n)]
-
-
-def not_optimal(c: Config, v, vlo, vhi, order_only: bool = False) -> z3.BoolRef:
-    """Every bijection to the n-gon through v costs more than D*.
-
-    ``order_only``: only the 2n order-keeping/reversing bijections are
-    compared -- a weaker statement, so a negation that uses it is weaker too
-    (its unsat still proves the claim; its models need the full re-check).
+    Their minimum is the cheapest bijection of all n!, the fact
+    ``model.costs.matching_cost`` rests on (tests/test_costs_props.py checks it
+    against every bijection).  Why: for any bijection, carry each robot along
+    an arc to its vertex and let g(x) be the net number of arcs crossing the
+    point x clockwise; g(x) - g(0) = F(x) := (robots in [0, x)) - (vertices
+    in [0, x)), so the cost is at least the integral of |F + g(0)|.  The
+    bijection that keeps the cyclic order shifted by the integer g(0), each
+    robot carried the way this net flow goes, crosses every x exactly
+    |F(x) + g(0)| times in one direction, so its cost (shorter arcs, hence at
+    most that) is at most that integral.
     """
-    A = c.poly_arcs(v, vlo, vhi)
-    return z3.And([k > c.Dstar for k in (dihedral_costs(A) if order_only else all_costs(A))])
+    n = len(A)
+    return [z3.Sum([A[j][(c + j) % n] for j in range(n)]) for c in range(n)]
+
+
+def optimal(c: Config, v, vlo, vhi) -> z3.BoolRef:
+    """Some bijection onto the n-gon through v costs <= D* (the paper's optimal polygon); see ``cyclic_costs``."""
+    return z3.Or([k <= c.Dstar for k in cyclic_costs(c.poly_arcs(v, vlo, vhi))])
+
+
+def not_optimal(c: Config, v, vlo, vhi) -> z3.BoolRef:
+    """Every bijection onto the n-gon through v costs more than D* (``optimal``'s negation)."""
+    return z3.Not(optimal(c, v, vlo, vhi))
 
 
 # --- the reference algorithm, one move ----------------------------------------

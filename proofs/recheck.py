@@ -16,7 +16,7 @@ from model.algorithms.circle import plan
 from model.algorithms.options import resolve_options
 from model.algorithms.registry import get_algorithm
 from model.classes import classify
-from model.costs import (anchored_cost, anchored_targets, brute_force_optimum, brute_matching_cost, d_star,
+from model.costs import (anchored_cost, anchored_targets, brute_matching_cost, d_star, matching_cost,
                          polygon_through)
 from model.geometry import Ring, Segment, arc_dist
 from model.segment import assignment, assignment_from_b, brute_force_cost, cost
@@ -69,7 +69,9 @@ def check_optimal_assignment(n, vals, kind):
     best = d_star(ring)
     if c != best:
         return w, f"assignment costs {c}, D* = {best}", ""
-    grid = brute_force_optimum(ring)[0]
+    # brute_force_optimum's value (every tick rotation, every bijection), with the n cyclic shifts per rotation
+    # that equal all n! bijections (model.costs.matching_cost): at n = 8 the brute force took about 8 s here
+    grid = min(matching_cost(ring.positions, polygon_through(ring, th), m) for th in range(m // n))
     if grid < best:
         return w, f"brute force finds {grid} < D* = {best}", ""
     if kind == "fixes":

@@ -23,6 +23,9 @@ NICE_TICKS = 4
 # Seconds at most for that search: at n = 8 it used all of 30 s on several refuted claims without reaching
 # NICE_TICKS, which put them near the 60 s of a claim.
 NICE_SECONDS = 10.0
+# At most this much of it on the whole query, after the implicant (``_Implicant``): there the grid searches
+# of the one-move claims at n = 8 used all 10 s and found nothing; on the implicant they take under a second.
+FULL_QUERY_SECONDS = 3.0
 
 
 def _real_vars(model: z3.ModelRef):
@@ -82,16 +85,119 @@ def _pinned(solver, model, n, deadline):
     return model
 
 
-def _nicer_model(solver: z3.Solver, model: z3.ModelRef, n: int, budget: float):
+_CMP = {z3.Z3_OP_LT: (lambda a, b: a < b, lambda a, b: a >= b), z3.Z3_OP_LE: (lambda a, b: a <= b, lambda a, b: a > b),
+        z3.Z3_OP_GT: (lambda a, b: a > b, lambda a, b: a <= b), z3.Z3_OP_GE: (lambda a, b: a >= b, lambda a, b: a < b)}
+
+
+class _Implicant:
+    """A conjunction of linear constraints, true in ``model``, that implies the formulas it is given.
+
+    The model picks one branch of every ``If`` and one true disjunct of every ``Or``: the
+    constraints saying so cut out a polyhedron around the model's point inside the set of
+    counterexamples.  Searching it for a point on a small grid is plain linear arithmetic, where
+    the whole query (the one-move claims at n = 8) spent the tidying budget without one.
+    A node of any other kind is kept whole, which is still implied; Booleans keep their values.
+    """
+
+    def __init__(self, model: z3.ModelRef):
+        self.model, self.out, self._seen, self._terms = model, [], set(), {}
+
+    def _true(self, e) -> bool:
+        return z3.is_true(self.model.eval(e, model_completion=True))
+
+    def term(self, e):
+        """e with every ``If`` replaced by the branch the model takes (its condition recorded)."""
+        key = e.get_id()
+        if key not in self._terms:
+            if z3.is_app_of(e, z3.Z3_OP_ITE):
+                c = e.arg(0)
+                taken = self._true(c)
+                self.formula(c, taken)
+                self._terms[key] = self.term(e.arg(1) if taken else e.arg(2))
+            elif z3.is_app(e) and e.num_args() > 0 and not z3.is_bool(e):
+                self._terms[key] = e.decl()(*[self.term(a) for a in e.children()])
+            else:
+                self._terms[key] = e
+        return self._terms[key]
+
+    def formula(self, e, value: bool = True) -> None:
+        """Record constraints that imply ``e == value`` (true in the model)."""
+        key = (e.get_id(), value)
+        if key in self._seen:
+            return
+        self._seen.add(key)
+        if z3.is_true(e) or z3.is_false(e):
+            return
+        if z3.is_not(e):
+            return self.formula(e.arg(0), not value)
+        if z3.is_and(e) or z3.is_or(e):
+            if z3.is_and(e) == value:  # every child has the value
+                for a in e.children():
+                    self.formula(a, value)
+            else:  # one child has it
+                self.formula(next(a for a in e.children() if self._true(a) == value), value)
+            return
+        if z3.is_implies(e):
+            a, b = e.children()
+            if value:
+                return self.formula(a, False) if not self._true(a) else self.formula(b, True)
+            self.formula(a, True)
+            return self.formula(b, False)
+        if z3.is_app_of(e, z3.Z3_OP_ITE):
+            taken = self._true(e.arg(0))
+            self.formula(e.arg(0), taken)
+            return self.formula(e.arg(1) if taken else e.arg(2), value)
+        if e.num_args() == 2 and z3.is_arith(e.arg(0)) and (e.decl().kind() in _CMP or z3.is_eq(e)):
+            a, b = self.term(e.arg(0)), self.term(e.arg(1))
+            if z3.is_eq(e):
+                if value:
+                    self.out.append(a == b)
+                else:
+                    self.out.append(a < b if self._true(a < b) else a > b)
+            else:
+                self.out.append(_CMP[e.decl().kind()][0 if value else 1](a, b))
+            return
+        if z3.is_eq(e) and z3.is_bool(e.arg(0)):
+            for a in e.children():
+                self.formula(a, self._true(a))
+            return
+        if z3.is_const(e) or e.decl().kind() in (z3.Z3_OP_PB_EQ, z3.Z3_OP_PB_LE, z3.Z3_OP_PB_GE):
+            for a in e.children():
+                self.formula(a, self._true(a))
+        self.out.append(e if value else z3.Not(e))
+
+
+def _implicant_solver(assertions, model: z3.ModelRef):
+    """A fresh solver over ``_Implicant``'s constraints, every Boolean constant kept at its value; None if unsat."""
+    imp = _Implicant(model)
+    for a in assertions:
+        imp.formula(a, True)
+    s = z3.Solver()
+    s.add(imp.out + [d() == model[d] for d in model.decls() if d.arity() == 0 and d.range() == z3.BoolSort()])
+    s.set("timeout", 2000)
+    return s if s.check() == z3.sat else None
+
+
+def _satisfies(model: z3.ModelRef, assertions) -> bool:
+    return assertions is None or z3.is_true(model.eval(z3.And(assertions), model_completion=True))
+
+
+def _nicer_model(solver: z3.Solver, model: z3.ModelRef, n: int, budget: float, assertions=None):
     if _ticks(model, n) <= NICE_TICKS * n:
         return model
     deadline = time.perf_counter() + budget
     best = model
-    for candidate in (_on_grid(solver, model, n, deadline), _pinned(solver, model, n, deadline)):
-        if candidate is not None and _ticks(candidate, n) < _ticks(best, n):
-            best = candidate
-        if _ticks(best, n) <= NICE_TICKS * n:
-            break
+    # the implicant first (fast, but only around the model's point), then the whole query (slow) for a little while
+    implicant = _implicant_solver(assertions, model) if assertions is not None else None
+    for s, until in ((implicant, deadline), (solver, min(deadline, time.perf_counter() + FULL_QUERY_SECONDS))):
+        if s is None or _ticks(best, n) <= NICE_TICKS * n:
+            continue
+        for search in (_on_grid, _pinned):
+            candidate = search(s, best, n, until)
+            if candidate is not None and _ticks(candidate, n) < _ticks(best, n) and _satisfies(candidate, assertions):
+                best = candidate
+            if _ticks(best, n) <= NICE_TICKS * n:
+                break
     return best
 
 
@@ -164,7 +270,7 @@ def _solve(claim_id: str, n: int, q, t0: float, timeout: float, smt2_dir: str | 
             return _result(claim_id, n, Verdict.UNKNOWN, time.perf_counter() - t0, None,
                            f"solver: {solver.reason_unknown()} (case {idx + 1} of {len(q.cases)})", stats)
         budget = max(0.0, min(NICE_SECONDS, timeout - (time.perf_counter() - t0) - 5))
-        values = q.extract(idx, _nicer_model(solver, solver.model(), n, budget))
+        values = q.extract(idx, _nicer_model(solver, solver.model(), n, budget, case))
         witness, failure, description = q.recheck(n, values)
         secs = time.perf_counter() - t0
         if failure is not None and q.fallback is not None:
@@ -223,7 +329,7 @@ def _member(cid: str, q, idx: int, model, n: int, timeout: float, smt2_dir) -> C
         t0 = time.perf_counter()
         solver = _solver(q)
         solver.add(q.cases[idx])
-        values = q.extract(idx, _nicer_model(solver, model, n, min(NICE_SECONDS, max(0.0, timeout - 5))))
+        values = q.extract(idx, _nicer_model(solver, model, n, min(NICE_SECONDS, max(0.0, timeout - 5)), q.cases[idx]))
         witness, failure, description = q.recheck(n, values)
         if failure is None:
             return _result(cid, n, Verdict.REFUTED, time.perf_counter() - t0, witness, description,
@@ -239,11 +345,19 @@ def _solver(q) -> z3.Solver:
 
 
 def _vacuous(q, seconds) -> bool | None:
-    s = _solver(q)
-    s.set("timeout", int(seconds * 1000))
-    s.add(q.premise)
-    r = s.check()
-    return None if r == z3.unknown else r == z3.unsat
+    """The premise is unsat (in every part of its split): True; satisfiable: False; undecided in time: None."""
+    deadline = time.perf_counter() + seconds
+    for w in q.premise_split or [None]:
+        left = deadline - time.perf_counter()
+        if left <= 0:
+            return None
+        s = _solver(q)
+        s.set("timeout", max(1, int(left * 1000)))
+        s.add(q.premise + ([] if w is None else [w]))
+        r = s.check()
+        if r != z3.unsat:
+            return None if r == z3.unknown else False
+    return True
 
 
 def run_claims(n: int, claim_ids=None, timeout: float = 60, smt2_dir: str | None = None) -> list[ClaimResult]:

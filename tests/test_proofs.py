@@ -299,21 +299,98 @@ def test_a_rejected_model_of_a_weaker_query_falls_back_to_the_exact_one(monkeypa
     assert r.verdict is Verdict.UNKNOWN and "not a counterexample" in r.reason
 
 
-@pytest.mark.parametrize("cls", ["I1", "I2", "I4", "I5"])
-def test_order_keeping_bijections_decide_thm_main_as_all_bijections_do(cls):
+@pytest.mark.parametrize("n", [3, 4, 5])
+def test_the_cyclic_order_bijections_are_as_cheap_as_all_over_the_reals(n):
+    """encoding.optimal's n bijections against all n!, at every real configuration and rotation of the n-gon."""
+    import z3
+
+    from proofs.encoding import cyclic_costs, start
+
+    S, cons = start(n)
+    v, bound = z3.Real("v"), z3.Real("bound")
+    A = S.poly_arcs(v, 0, Fraction(1, n))
+    some = z3.Or([z3.Sum([A[j][p[j]] for j in range(n)]) <= bound for p in itertools.permutations(range(n))])
+    s = z3.Solver()
+    s.add(cons + [v >= 0, v < Fraction(1, n), some] + [k > bound for k in cyclic_costs(A)])
+    assert s.check() == z3.unsat
+
+
+@pytest.mark.parametrize("cid", ["lemma-8", "thm-main:I3:premise", "thm-main:I6:premise"])
+def test_invariant_optimal_cases_agree_with_a_free_rotation(cid):
+    """The cases at the two mirror n-gons of the line decide as theta free in [0, 1/n) and a bijection matrix did."""
+    import z3
+
+    from proofs.claims import QUERIES, _symmetric_start
+    from proofs.encoding import Bijection
+
+    for n in (4, 5, 6):
+        q = QUERIES[cid](n)
+        S, cons, wlog = _symmetric_start(n, "line")
+        theta, B = z3.Real("theta"), Bijection(n, "pi")
+        free = z3.And([theta >= 0, theta < Fraction(1, n), S.invariant(theta, 0, Fraction(1, n))] + B.constraints()
+                      + [B.cost(S.poly_arcs(theta, 0, Fraction(1, n))) <= S.Dstar])
+        if cid == "lemma-8":  # a single line through no robot: n even, an odd type
+            hyp = [S.lines == 1, z3.Or([S.refl(k) for k in range(1, n, 2)]) if n % 2 == 0 else z3.BoolVal(False)]
+        else:
+            hyp = [S.classes[cid.split(":")[1]]]
+        answers = []
+        for cases in (q.cases, [cons + hyp + [w, free] for w in wlog]):
+            sat = False
+            for case in cases:
+                s = z3.Solver()
+                s.add(case)
+                sat = sat or s.check() == z3.sat
+            answers.append(sat)
+        assert answers[0] == answers[1], (cid, n)
+        if n in EXPECTED:
+            assert answers[0] == (EXPECTED[n][cid] is R), (cid, n)
+
+
+@pytest.mark.parametrize("n", [3, 4, pytest.param(5, marks=pytest.mark.slow)])
+def test_the_mirror_free_mover_decides_as_any_mover(n):
+    """_one_mover's symmetry breaking (robot 1 .. n/2 moves) loses no counterexample of l-3, l-4, l-8."""
+    import z3
+
+    from proofs import claims as cl
+
+    for start_cond, routine, kind in ((cl._I1U, "AsymU1dMinSumC", "polygon"), (cl._I1U, "AsymU1dMinSumC", "l-4"),
+                                      (cl._I1M, "AsymM1dMinSumC", "polygon")):
+        answers = []
+        for free in (True, False):
+            q = cl._dynamic(n, start_cond, functools.partial(cl._one_mover, mirror_free=free), routine,
+                            arrive=kind == "l-4", kind=kind)
+            for assertions in (q.cases[0], q.premise):
+                s = z3.Solver()
+                s.add(assertions)
+                answers.append(s.check())
+        assert answers[:2] == answers[2:], (n, routine, kind, answers)
+
+
+@pytest.mark.parametrize("cid", ["r-02", "lemma-8", "thm-main:I3:premise", "l-8"])
+def test_the_implicant_of_a_counterexample_implies_the_negation(cid):
+    """Witness tidying searches the implicant: it holds at the model's point and implies the case it came from."""
     import z3
 
     from proofs.claims import QUERIES
+    from proofs.runner import _Implicant
 
-    for n in (3, 4):
-        answers = []
-        for order_only in (True, False):
-            q = QUERIES[f"thm-main:{cls}:premise"](n, order_only)
-            for case in q.cases:
-                s = z3.Solver()
-                s.add(case)
-                answers.append(s.check())
-        assert all(a == z3.unsat for a in answers), (cls, n)
+    q = QUERIES[cid](4)
+    for case in q.cases:
+        s = z3.Solver()
+        s.add(case)
+        if s.check() != z3.sat:
+            continue
+        model = s.model()
+        imp = _Implicant(model)
+        for a in case:
+            imp.formula(a)
+        assert imp.out and z3.is_true(model.eval(z3.And(imp.out), model_completion=True))
+        bools = [d() == model[d] for d in model.decls() if d.arity() == 0 and d.range() == z3.BoolSort()]
+        t = z3.Solver()
+        t.add(imp.out + bools + [z3.Not(z3.And(case))])
+        assert t.check() == z3.unsat
+        return
+    pytest.fail(f"{cid} has no satisfiable case at n = 4")
 
 
 def test_smt2_files_carry_the_solver_parameters(tmp_path):
