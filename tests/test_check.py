@@ -126,14 +126,14 @@ def test_paper_and_repaired_side_by_side_at_n4(tmp_path):
              if line.split() and line.split()[0] in ("I1''", "I2", "I3", "I5", "I6", "all")}
     # starts, solvable, on ticks, paper, repaired
     assert table == {"I1''": ["44", "44", "44", "31", "44"], "I2": ["3", "3", "3", "3", "3"],
-                     "I3": ["21", "21", "9", "0", "8"], "I5": ["1", "1", "1", "1", "1"], "I6": ["3", "3", "1", "0", "0"],
-                     "all": ["72", "72", "58", "35", "56"]}
+                     "I3": ["21", "21", "9", "0", "9"], "I5": ["1", "1", "1", "1", "1"], "I6": ["3", "3", "1", "0", "0"],
+                     "all": ["72", "72", "58", "35", "57"]}
     assert "14 start(s) with no invariant optimal polygon on ticks" in out and "paper 0, repaired 0" in out
     md = (tmp_path / "report.md").read_text()
     assert "## Starts solved, per class (paper vs repaired)" in md and "[repaired](repaired/report.md)" in md
     report = json.loads((tmp_path / "report.json").read_text())
     assert report["algorithms"] == ["paper", "repaired"]
-    assert [0, 1, 5, 6] in report["differences"]["repaired not paper"]
+    assert [0, 1, 5, 6] in report["differences"]["repaired not paper"] and [0, 1, 3, 4] in report["differences"]["repaired not paper"]
     assert report["differences"]["paper not repaired"] == []
     for name in ("paper", "repaired"):  # each algorithm's own full report
         assert json.loads((tmp_path / name / "report.json").read_text())["algorithm"] == name

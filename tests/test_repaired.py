@@ -45,6 +45,8 @@ def verdicts(alg, ticks, positions):
     (16, (0, 2, 4, 7), {"min_sum", "target_invariance", "terminates"}),  # I1'': AsymM1dMinSumC's stale polygon
     (16, (0, 1, 2, 6), {"terminates"}),  # I1'': AsymM1dMinSumC drives the run into an I3 configuration
     (24, (0, 2, 4, 6, 8, 16), {"terminates"}),  # I2 at n = 6: SymU1dMinSumC deadlocks
+    (16, (0, 1, 3, 4), {"terminates"}),  # I3 whose mirror pair must travel 4 ticks each: catch-up (rule 3)
+    (24, (0, 1, 5, 6), {"terminates"}),  # the same at 6 ticks each: the pair with the longer trail goes on
 ])
 def test_the_repaired_algorithm_solves_the_starts_that_motivated_it(ticks, start, paper_fails):
     paper = verdicts(PAPER, ticks, start)
@@ -87,7 +89,7 @@ def test_n3_every_start_is_solved():
 
 def test_n4_pinned_solved_per_class():
     # (starts, with an invariant optimal polygon on ticks, solved); the paper solves 31 / 3 / 0 / 1 / 0
-    assert _sweep(4, 16) == {"I1''": (44, 44, 44), "I2": (3, 3, 3), "I3": (21, 9, 8), "I5": (1, 1, 1),
+    assert _sweep(4, 16) == {"I1''": (44, 44, 44), "I2": (3, 3, 3), "I3": (21, 9, 9), "I5": (1, 1, 1),
                              "I6": (3, 1, 0)}
 
 
@@ -99,7 +101,8 @@ def test_n3_on_finer_grids_every_start_is_solved(ticks):
 
 @pytest.mark.slow
 def test_n4_at_24_ticks_pinned_solved_per_class():
-    assert _sweep(4, 24) == {"I1''": (190, 190, 188), "I2": (5, 5, 5), "I3": (55, 25, 19), "I5": (1, 1, 1),
+    # every start verify synthesize calls SOLVABLE on this grid (221) is solved
+    assert _sweep(4, 24) == {"I1''": (190, 190, 190), "I2": (5, 5, 5), "I3": (55, 25, 25), "I5": (1, 1, 1),
                              "I6": (5, 2, 0)}
 
 
@@ -119,12 +122,34 @@ def test_n7_every_start_is_solved():
 
 def test_solved_starts_lists_the_i3_starts_the_repaired_algorithm_solves():
     got = solved_starts(4, 16, "I3")
-    assert (0, 1, 5, 6) in got and (0, 1, 2, 3) not in got
-    assert len(got) == 8
+    assert (0, 1, 5, 6) in got and (0, 1, 3, 4) in got and (0, 1, 2, 3) not in got
+    assert len(got) == 9
     assert solved_starts(4, 16, "I3", "paper") == ()
 
 
 # --- the rule itself --------------------------------------------------------------------------------------
+
+def test_a_mirror_pair_moved_unequally_catches_up_on_the_polygon_of_the_symmetric_start():
+    # 0,1,3,4 @ 16: the pair 0, 4 goes out to 12 and 8 on {0, 4, 8, 12}.  After robot 0's first tick all
+    # three optimal polygons are still optimal; the greedy rank chose {3, 7, 11, 15} there, against the
+    # move robot 4 may still hold.  The catch-up candidate moves robot 4 on instead, to 8.
+    start = repaired.plan(Ring(16, (0, 1, 3, 4)))
+    assert start.polygon == (0, 4, 8, 12) and {(mv.target, mv.direction) for mv in start.moves} == {(12, -1), (8, 1)}
+    after = repaired.plan(Ring(16, (1, 3, 4, 15)))
+    assert after.polygon == (0, 4, 8, 12)
+    assert [(after.moves[0].robot, after.moves[0].target)] == [(2, 8)] and len(after.moves) == 1
+    # equal progress: the pair with the trail (it may still be moving) goes on, not the pair 1, 3
+    equal = repaired.plan(Ring(16, (1, 3, 5, 15)))
+    assert {mv.target for mv in equal.moves} == {8, 12}
+
+
+@pytest.mark.parametrize("start", [
+    (0, 1, 2, 4, 5, 6), (0, 1, 3, 4, 10, 18),  # I3, n = 6: not solved before the catch-up candidates
+    (0, 1, 2, 4, 6, 22),  # I1'': kept solved by rule 4's check of the snapshots on the way
+])
+def test_six_robots_the_starts_the_catch_up_rule_is_for(start):
+    assert verdicts(REPAIRED, 24, start) == HOLDS
+
 
 def test_the_polygon_fixed_is_optimal_invariant_and_on_ticks():
     for ring in all_rings(4, 16):

@@ -12,15 +12,25 @@ oblivious) in the observing robot's frame:
    sends the robot that way); its destination is the nearest vertex of P that
    way, the arc to it is free (no robot on it, the destination included), and
    wherever the adversary stops the robot on it no symmetry moves P.
-3. Candidates are ranked by: the optimal polygons left after the first tick
-   (fewest first), the symmetries after it (most first: a mirror image that
-   lags behind catches up), the distance, the view of the robot, and last the
-   signature of P (its vertices seen from the robots of smallest view).
+3. Candidates are ranked.  First come the *catch-up* candidates of an
+   asymmetric configuration that reads as a mirror pair's partial move: robot
+   a moved back k free ticks (each raising the cost of P by one) gives a
+   configuration S with a reflection that maps a to another robot b and fixes
+   P, where a's move ranks first (before consistency); b's candidate the mirror
+   way is then a catch-up candidate, smaller k first.  Then the others, by: the *trail* of the robot and its images (how
+   far they can be moved back together along their paths: how far a pair may
+   already have come; longest first, and among those with a trail the farthest
+   destination first; symmetric configurations only), the optimal
+   polygons left after the first tick (fewest first), the symmetries after it
+   (most first), the distance, the view of the robot, and last the signature of
+   P (its vertices seen from the robots of smallest view).
 4. The first candidate in that order that is *consistent* fixes P: its first
    tick leaves P the only optimal polygon, or the plan of the configuration
    after that tick fixes P again and either moves the robot on to the same
    vertex or moves others only, which can move at the same time as the rest of
-   the robot's move (the check of rule 5, on all of them).
+   the robot's move (the check of rule 5, on all of them); and every snapshot
+   on the way fixes P again, with movers that pass the check of rule 5 together
+   with what is left of the moves still under way.
 5. The robots with candidates of the same rank towards P (images of one
    another under a symmetry) move together, if every partial progress of
    theirs keeps them apart, lowers the cost of P tick by tick and leaves no
@@ -30,11 +40,18 @@ Why the polygon stays fixed under ASYNC: a tick that lowers the cost of P by
 one cannot make a non-optimal polygon optimal (a tick changes any cost by at
 most one), so the optimal polygons only ever shrink towards P; once P is the
 only one, every later snapshot fixes P again, and rules 4 and 5 cover the
-ticks before that.
+ticks before that.  Why rule 3 puts catch-up and trails first: a mirror pair
+that the adversary has moved unequally, or equally part of the way, has robots
+that may still hold moves from an earlier snapshot, and no oblivious robot can
+see them.  Ranking by the pair's progress (the lagging partner catches up, the
+pair with the longer trail goes on) makes the snapshots on the way choose that
+pair and its polygon again, where the greedy rank (fewest polygons left) chose
+another pair or polygon and left the pending moves inconsistent (0,1,3,4 @ 16).
 """
 
 from __future__ import annotations
 
+import functools
 from itertools import product
 
 from model.algorithms.circle import Move, Plan, _free
@@ -128,10 +145,81 @@ def _candidates(ring: Ring, poly: tuple[int, ...], optimal, best: int):
     return out
 
 
-def _together(ring: Ring, poly: tuple[int, ...], cost: int, moves: tuple[Move, ...], memo: dict | None = None) -> bool:
+def _trail(ring: Ring, poly, group, j: int, d: int, cost: int) -> int:
+    """How far robot ``j`` and its images under ``group`` can be moved back together, each tick back
+    raising the cost of ``poly`` by one per robot, without meeting: how far they may have come."""
+    m, p = ring.ticks, ring.positions
+    movers = {}
+    for g in group:
+        movers[p.index(g.apply(p[j], m))] = g.sign * d
+    k = 0
+    while k < m:
+        pos = list(p)
+        for r, e in movers.items():
+            pos[r] = (p[r] - e * (k + 1)) % m
+        if len(set(pos)) < len(pos) or _cost(pos, poly, m) != cost + len(movers) * (k + 1):
+            break
+        k += 1
+    return k
+
+
+def _lagging(ring: Ring, optimal, best: int):
+    """The catch-up candidates of rule 3, as (lag, P, b, direction of b).
+
+    The configuration is read as a mirror pair's partial move: robot ``a`` moved back ``lag`` ticks along
+    free ticks (each raising the cost of P by one) gives a configuration S with a reflection that maps
+    ``a`` to another robot ``b`` and fixes P, and ``a``'s move ranks first in S (``_leads``); ``b`` then
+    moves the mirror way."""
+    m, p = ring.ticks, ring.positions
+    occupied = set(p)
+    out = []
+    for a, x in enumerate(p):
+        for d in (1, -1):
+            live = set(optimal)
+            for k in range(1, m):
+                z = (x - d * k) % m
+                if z in occupied:
+                    break
+                back = _moved(p, a, z)
+                live = {q for q in live if _cost(back, q, m) == best + k}
+                if not live:
+                    break
+                for g in _symmetries(back, m):
+                    if g.sign == -1 and g.apply(z, m) != z:
+                        s = Ring(m, tuple(sorted(back)))
+                        out.extend((k, q, p.index(g.apply(z, m)), -d) for q in live
+                                   if is_invariant(q, (g,), m) and _leads(s, q, z, d))
+    return out
+
+
+def _static_key(ring: Ring, poly, group, still: int, sym: int, mv: Move, best: int) -> tuple:
+    """Ranks (t), (a), (b), (c) of a candidate (docs/repaired-algorithm.md); the trail counts only in a
+    symmetric configuration, where a pair that has come part of the way may still be moving."""
+    tr = _trail(ring, poly, group, mv.robot, mv.direction, best) if len(group) > 1 else 0
+    return (-tr, -mv.distance if tr else 0, still, -sym, mv.distance)
+
+
+def _leads(ring: Ring, poly, x: int, d: int) -> bool:
+    """Whether the robot at ``x`` moving ``d`` towards ``poly`` ranks first in ``ring`` (before consistency):
+    only then can a catch-up configuration have come from ``ring`` by its move."""
+    group = symmetry_group(ring)
+    optimal, best = optimal_tick_polygons(ring)
+    keys = []
+    for q in optimal:
+        if is_invariant(q, group, ring.ticks):
+            for still, sym, mv in _candidates(ring, q, optimal, best):
+                key = _static_key(ring, q, group, still, sym, mv, best)
+                keys.append((key, q, ring.positions[mv.robot], mv.direction))
+    if not keys:
+        return False
+    top = min(k[0] for k in keys)
+    return any(k == (top, poly, x, d) for k in keys)
+
+
+def _together(ring: Ring, poly: tuple[int, ...], cost: int, moves: tuple[Move, ...], ahead: bool = False) -> bool:
     """Whether robots that move at once stay safe however far each has got: no two on one tick, every
-    tick lowering the cost of ``poly`` by one, no symmetry that moves it, and (with ``memo``, for a robot
-    left to finish its move while others start theirs) every snapshot on the way fixing ``poly`` again."""
+    tick lowering the cost of ``poly`` by one, no symmetry that moves it, and (with ``ahead``, for a robot
+    left to finish its move while others start theirs) every snapshot on the way passing ``_fits``."""
     m, p = ring.ticks, ring.positions
     for ks in product(*(range(mv.distance + 1) for mv in moves)):
         if not any(ks):
@@ -144,23 +232,42 @@ def _together(ring: Ring, poly: tuple[int, ...], cost: int, moves: tuple[Move, .
         if not is_invariant(poly, _symmetries(pos, m), m):
             return False
         seen = Ring(m, tuple(sorted(pos)))
-        if memo is not None and not seen.is_uniform() and _plan_of(seen, memo).polygon != poly:
+        if ahead and not seen.is_uniform() and not _fits(seen, poly, cost - sum(ks), moves, ks, pos):
             return False
     return True
 
 
-def _plan_of(ring: Ring, memo: dict) -> Plan:
-    """``plan(ring)``, computed once per top-level decision."""
-    key = ring.positions
-    if key not in memo:
-        memo[key] = None  # D* falls along every chain of plans, so none comes back here unfinished
-        memo[key] = plan(ring, memo)
-    return memo[key]
+def _fits(seen: Ring, poly, cost: int, moves: tuple[Move, ...], ks, pos) -> bool:
+    """Whether the plan of a snapshot taken on the way fixes ``poly`` again and its movers are safe
+    together with what is left of the moves still under way (robots that looked earlier)."""
+    nxt = plan(seen)
+    if nxt.polygon != poly:
+        return False
+    left = {}
+    for mv, k in zip(moves, ks):
+        if k < mv.distance:
+            j = seen.positions.index(pos[mv.robot])
+            left[j] = Move(j, mv.target, mv.direction, mv.distance - k)
+    for mv in nxt.moves:
+        if mv.robot in left:
+            if (mv.target, mv.direction) != (left[mv.robot].target, left[mv.robot].direction):
+                return False
+        else:
+            left[mv.robot] = mv
+    return len(left) < 2 or _together(seen, poly, cost, tuple(left.values()))
 
 
-def plan(ring: Ring, memo: dict | None = None) -> Plan:
+def plan(ring: Ring) -> Plan:
     """The repaired algorithm's decision for every robot of ``ring`` (coordinates of ``ring``)."""
-    memo = {} if memo is None else memo
+    return _plan_at(ring.ticks, ring.positions)
+
+
+@functools.lru_cache(maxsize=1 << 17)
+def _plan_at(ticks: int, positions: tuple[int, ...]) -> Plan:
+    """``plan`` of one exact configuration: a pure function, so its value is kept; the lookahead of rule 4
+    asks for the same snapshots over and over, and D* falls along every chain of plans, so none comes
+    back here unfinished."""
+    ring = Ring(ticks, positions)
     if ring.is_uniform():
         return Plan("done", 0, ring.positions, ())
     group = symmetry_group(ring)
@@ -171,19 +278,26 @@ def plan(ring: Ring, memo: dict | None = None) -> Plan:
     vs = [view(ring, i) for i in range(ring.n)]
     fv = [view_plus(ring, i) for i in range(ring.n)]
     ranked = []
+    if len(group) == 1:
+        for k, q, b, e in _lagging(ring, optimal, best):
+            for still, sym, mv in _candidates(ring, q, optimal, best):
+                if mv.robot == b and mv.direction == e:
+                    ranked.append(((0, k, still, -sym, mv.distance, vs[mv.robot]), _signature(ring, q, vs),
+                                   (fv[mv.robot], -mv.direction), q, mv))
     for poly in admissible:
         sig = _signature(ring, poly, vs)
         for still, sym, mv in _candidates(ring, poly, optimal, best):
             # The frame's own clockwise breaks the ties the view cannot (a robot on a line of symmetry
             # with two mirror-image moves): that choice is the adversary's, through the frame.
-            ranked.append(((still, -sym, mv.distance, vs[mv.robot]), sig, (fv[mv.robot], -mv.direction), poly, mv))
+            key = (1,) + _static_key(ring, poly, group, still, sym, mv, best) + (vs[mv.robot],)
+            ranked.append((key, sig, (fv[mv.robot], -mv.direction), poly, mv))
     ranked.sort(key=lambda r: r[:3])
     m = ring.ticks
     for rank, sig, _, poly, mv in ranked:
-        if rank[0] != 1:
+        if rank[-4] != 1:  # rank (a), the optimal polygons left after the first tick
             after = Ring(m, tuple(sorted(_moved(ring.positions, mv.robot, (ring.positions[mv.robot] + mv.direction) % m))))
             key = after.positions
-            nxt = _plan_of(after, memo)
+            nxt = plan(after)
             if nxt.routine != ROUTINE or nxt.polygon != poly:
                 continue
             if mv.distance > 1:
@@ -193,7 +307,7 @@ def plan(ring: Ring, memo: dict | None = None) -> Plan:
                 cont = nxt.move_of(j)
                 if cont is None:
                     rest = Move(j, mv.target, mv.direction, mv.distance - 1)
-                    if not _together(after, poly, best - 1, (rest,) + nxt.moves, memo):
+                    if not _together(after, poly, best - 1, (rest,) + nxt.moves, True):
                         continue
                 elif (cont.target, cont.direction) != (mv.target, mv.direction):
                     continue
