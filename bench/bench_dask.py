@@ -3,6 +3,7 @@
     python bench/bench_dask.py                        # k = 1, 2 and 4 workers, every 200th start
     python bench/bench_dask.py --workers 2 --stride 1000
     python bench/bench_dask.py --stride 1             # every start: many hours on a 2-core machine
+    python bench/bench_dask.py --shared --workers 2   # every start, with summaries of explored starts
 
 For each k it starts a scheduler (``dask scheduler``) and k workers (``dask worker ADDRESS --nworkers 1
 --nthreads 1``), separate processes that stand in for k machines and join through the scheduler's address,
@@ -142,7 +143,7 @@ def class_table(settings, n: int, ticks: int, everything):
             return table, time.perf_counter() - t0, sum(mp.client.run(_cpu_seconds).values())
 
 
-def run_one(k: int, n: int, ticks: int, settings, starts, quiet: bool, table=None) -> dict:
+def run_one(k: int, n: int, ticks: int, settings, starts, quiet: bool, table=None, shared: bool = False) -> dict:
     with tempfile.TemporaryDirectory(prefix="bench-dask-") as workdir, Cluster(k, workdir) as cluster:
         t0 = time.perf_counter()
         last = [t0]
@@ -154,7 +155,8 @@ def run_one(k: int, n: int, ticks: int, settings, starts, quiet: bool, table=Non
                 print(f"  k={k}: {done}/{total} starts, {now - t0:.0f} s", file=sys.stderr, flush=True)
 
         with make_mapper(1, "dask", cluster.address, table=table) as mp:
-            result = run_sweep(n, ticks, settings, mapper=mp.map, with_traces=True, starts=starts, progress=progress)
+            result = run_sweep(n, ticks, settings, mapper=mp.map, with_traces=not shared, starts=starts,
+                               progress=progress, shared=shared)
             stats = dict(mp.stats)
         wall = time.perf_counter() - t0
         used = cluster.worker_usage()
@@ -165,8 +167,8 @@ def run_one(k: int, n: int, ticks: int, settings, starts, quiet: bool, table=Non
         "transitions": result.total_transitions,
         "bound_hit": sum(not s.complete for s in result.starts),
         "verdicts": {Verdict(v).word: c for v, c in sorted(verdicts.items())},
-        "table_classes": stats.get("classes"), "table_s": stats.get("table_seconds"),
-        "table_cpu_s": stats.get("table_cpu_seconds"), "wall_s": wall,
+        "table_classes": stats.get("classes"), "table_s": stats.get("table_seconds", 0.0),
+        "table_cpu_s": stats.get("table_cpu_seconds", 0.0), "wall_s": wall,
         "worker_peak_mib": {w: u[0] for w, u in used.items()}, "worker_cpu_s": sum(u[1] for u in used.values()),
         "client_peak_mib": usage()[0], "load": load,
         "fingerprint": [(s.positions, s.states, s.transitions, s.complete, s.verdicts) for s in result.starts],
@@ -220,6 +222,9 @@ def main(argv=None) -> int:
                     help="the decision table every run gets before exploring: of all classes, computed once, as the "
                          "whole sweep needs (default), or of the subset's starts only, by each run (each worker then "
                          "computes the classes its runs visit again by itself, so the CPU time grows with k)")
+    ap.add_argument("--shared", action="store_true",
+                    help="every start (no stride), with the summaries of explored starts (run_sweep(shared=True): "
+                         "verdicts only, no traces): the whole sweep end to end")
     ap.add_argument("--no-probe", action="store_true", help="skip the probe of how two processes share this machine")
     args = ap.parse_args(argv)
 
@@ -231,10 +236,14 @@ def main(argv=None) -> int:
     if args.max_states:
         settings = ExploreSettings(settings.algorithm, max_states=args.max_states)
     everything = starts_for("circle", args.n, args.ticks)
+    if args.shared:  # summaries need the starts of smaller D* explored first: a subset would lose them
+        args.stride, args.table = 1, "subset"
     starts = everything[::args.stride]
-    print(f"n = {args.n} at {args.ticks} ticks: {len(everything):,} starts; this run: every {args.stride}th, "
-          f"{len(starts):,} starts; state bound {settings.max_states:,}; {os.cpu_count()} cores; decision table "
-          f"of {'all classes' if args.table == 'all' else 'the subset only'}")
+    which = ("every start, with summaries of explored starts (verdicts only)" if args.shared else
+             f"every {args.stride}th, {len(starts):,} starts; decision table of "
+             f"{'all classes' if args.table == 'all' else 'the subset only'}")
+    print(f"n = {args.n} at {args.ticks} ticks: {len(everything):,} starts; this run: {which}; "
+          f"state bound {settings.max_states:,}; {os.cpu_count()} cores")
     if not args.no_probe:
         for name, (alone, together) in core_probe().items():
             print(f"two processes at once ({name}): {alone:.2f} CPU s alone, {together:.2f} CPU s each together: "
@@ -246,7 +255,7 @@ def main(argv=None) -> int:
               f"{t_cpu:.1f} s of worker CPU (computed once; every run below gets it before exploring)")
     rows = []
     for k in args.workers:
-        rows.append(run_one(k, args.n, args.ticks, settings, starts, args.quiet, table))
+        rows.append(run_one(k, args.n, args.ticks, settings, starts, args.quiet, table, args.shared))
     one = next((r["wall_s"] for r in rows if r["workers"] == 1), None)  # the speed-ups are over k = 1
 
     def whole(r, field):

@@ -42,7 +42,7 @@ at the default ticks (and more), and against SPIN on a few small starts.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as _np
 
@@ -70,6 +70,30 @@ class JointResult:
     complete: bool
     verdicts: dict  # start -> ((property, Verdict), ...) for JOINT_PROPERTIES
     polygons: dict  # start -> the goal polygons its runs stop on, in its own coordinates
+
+
+def stops_anytime(settings: ExploreSettings) -> ExploreSettings:
+    """The settings of a joint graph in which the adversary may also stop a robot that has Looked but
+    not moved yet (δ = 0), for settings with δ = 1; other settings unchanged.
+
+    Runs of the two have the same sequences of positions and idle robots, so collision_free, min_sum,
+    reaches_optimum (the goal states reached, from which runs) and the deadlocks are the same, in
+    fewer states (the ticks moved since the Look, 0 or 1 at δ = 1, are no longer told apart):
+
+    * every run at δ = 1 is one at δ = 0 (the moved count, capped at δ, only restrains Stop);
+    * a run at δ = 0 that stops a robot i before it moved becomes one at δ = 1 if i's Look is left
+      out: i stays idle where it is from that Look to that Stop.  No other robot sees the
+      difference (a Look sees positions, and i's is the same), i's own decisions after the Stop are
+      the same, and so is every later state; in between, the states differ only in i being idle
+      instead of committed and unmoved.  So both have the same positions at every step, the same
+      moves (collisions, the D* before and after each), and the same states in which every robot is
+      idle (goals and deadlocks: i is idle in both there).
+
+    terminates is not the same (at δ = 0 a robot may Look and stop for ever), and ``_verdicts``
+    leaves it unknown at δ = 0 unless a deadlock refutes it; target_invariance is not a joint
+    property.  At δ >= 2 a robot stopped after 1 tick would stand where no run at δ puts it: unchanged.
+    """
+    return replace(settings, delta=0) if settings.delta == 1 else settings
 
 
 def _canon_row(bits: BitCodes, start, n: int, m: int) -> tuple[tuple[int, ...], int]:

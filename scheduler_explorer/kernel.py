@@ -308,6 +308,12 @@ def k_canon_full(row, n, m, F, pos, gr, canon, img, best):
     for q in range(n):
         pos[q] = row[q] >> SX
     cm, sg0, sh0, an0 = k_canon_pos(pos, n, m, True, gr, canon)
+    return k_canon_tied(row, n, m, F, pos, gr, sg0, sh0, an0, img, best)
+
+@_njit
+def k_canon_tied(row, n, m, F, pos, gr, sg0, sh0, an0, img, best):
+    """``k_canon_full``'s second half: ``pos``, ``gr`` and (sg0, sh0, an0) are ``k_canon_pos``'s for the
+    positions of ``row``, so a caller with several rows on the same positions computes them once."""
     n2 = 2 * n
     boff = an0 if sg0 == 1 else n2 + (n - an0 if an0 else 0)
     k_image(row, n, m, True, F, sg0, sh0, best)

@@ -17,6 +17,7 @@ from model.algorithms.registry import Algorithm, get_algorithm
 from model.algorithms.table import table_from_json
 from model.classes import class_of
 from model.costs import d_star
+from model.errors import InputError
 from model.geometry import Ring, all_rings, all_segments
 from model.verdicts import Verdict
 from scheduler_explorer.explorer import ExploreSettings, explore_start, make_oracle
@@ -228,7 +229,8 @@ def explore_shared(args) -> list[StartResult]:
 
 def run_sweep(n: int, ticks: int, settings: ExploreSettings, mapper=map, with_traces: bool = True,
               progress=None, starts=None, shared: bool = False, loop: str | None = None,
-              joint: int | None = None, joint_root_budget: int | None = None) -> SweepResult:
+              joint: int | None = None, joint_root_budget: int | None = None,
+              joint_store: str = "graph", joint_stops_anytime: bool = False) -> SweepResult:
     """Explore every start (or ``starts``); ``progress(done, total, result)`` is called after each, and with
     a ``KernelNote`` for ``result`` before this process first runs the compiled kernel.
 
@@ -244,8 +246,14 @@ def run_sweep(n: int, ticks: int, settings: ExploreSettings, mapper=map, with_tr
     states (``scheduler_explorer.joint``), which decides what it can of those unknown verdicts
     (``StartResult.joint``; ``SweepResult.joint``: its size).  Nothing else changes.  The
     open starts go in by increasing states of their own exploration, each at most
-    ``joint_root_budget`` new states (``joint.explore_joint``'s ``root_budget``).
+    ``joint_root_budget`` new states (``joint.explore_joint``'s ``root_budget``).  ``joint_store``:
+    "graph" (``joint.explore_joint``) or "compact" (``joint_compact.explore_joint_compact``: the same
+    graph and verdicts in about a quarter of the memory).  ``joint_stops_anytime``: the joint graph at
+    δ = 0 where δ = 1 (``joint.stops_anytime``: the same verdicts of collision_free, min_sum and
+    reaches_optimum, terminates only refuted by a deadlock, in fewer states).
     """
+    if joint_store not in JOINT_STORES:  # refused before the sweep, not after it
+        raise InputError(f"unknown joint store '{joint_store}' (known: {', '.join(JOINT_STORES)})")
     starts = starts_for(settings.domain, n, ticks) if starts is None else starts
     result = SweepResult(settings_key(settings), ticks, n)
     key = dict(result.settings, loop=requested_loop(loop), n=n)  # what a worker needs besides the settings
@@ -275,22 +283,31 @@ def run_sweep(n: int, ticks: int, settings: ExploreSettings, mapper=map, with_tr
         _swap_kernel_hook(before)
     result.starts.sort(key=lambda s: s.positions)
     if joint and not result.interrupted and summaries_supported(settings, loop):
-        _decide_jointly(result, settings, joint, joint_root_budget, worker_for(key, ticks, False).oracle)
+        _decide_jointly(result, settings, joint, joint_root_budget, worker_for(key, ticks, False).oracle, joint_store,
+                        joint_stops_anytime)
     return result
 
 
-def _decide_jointly(result: SweepResult, settings: ExploreSettings, bound: int, root_budget, oracle) -> None:
+def _decide_jointly(result: SweepResult, settings: ExploreSettings, bound: int, root_budget, oracle,
+                    store: str = "graph", stops_anytime: bool = False) -> None:
     """``run_sweep``'s ``joint``: the open starts in one joint graph (``oracle``: this process's worker's)."""
     from dataclasses import replace
 
-    from scheduler_explorer.joint import JOINT_PROPERTIES, explore_joint
+    from scheduler_explorer import joint as J
 
-    open_ = [k for k, s in enumerate(result.starts) if any(s.verdict(p) == Verdict.UNKNOWN for p in JOINT_PROPERTIES)]
+    if store == "compact":
+        from scheduler_explorer.joint_compact import explore_joint_compact as explore
+    else:
+        explore = J.explore_joint
+
+    open_ = [k for k, s in enumerate(result.starts) if any(s.verdict(p) == Verdict.UNKNOWN for p in J.JOINT_PROPERTIES)]
     if not open_:
         return
     open_.sort(key=lambda k: (result.starts[k].states, result.starts[k].positions))
-    found = explore_joint(result.ticks, [result.starts[k].positions for k in open_], replace(settings, max_states=bound),
-                          oracle, root_budget)
+    joint_settings = replace(settings, max_states=bound)
+    if stops_anytime:
+        joint_settings = J.stops_anytime(joint_settings)
+    found = explore(result.ticks, [result.starts[k].positions for k in open_], joint_settings, oracle, root_budget)
     for k in open_:
         s = result.starts[k]
         got = dict(found.verdicts[s.positions])
@@ -299,6 +316,7 @@ def _decide_jointly(result: SweepResult, settings: ExploreSettings, bound: int, 
     result.joint = (len(open_), found.states, found.transitions, found.complete)
 
 
+JOINT_STORES = ("graph", "compact")  # run_sweep's joint_store: joint.explore_joint, joint_compact's
 SHARED_CHUNKS = 8  # tasks per D* layer of a shared sweep (each carries the summaries so far)
 
 

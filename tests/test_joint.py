@@ -13,7 +13,8 @@ from model.geometry import Ring
 from model.verdicts import Verdict
 from scheduler_explorer import kernel as K
 from scheduler_explorer.explorer import ExploreSettings, explore_start
-from scheduler_explorer.joint import JOINT_PROPERTIES, explore_joint
+from scheduler_explorer.joint import JOINT_PROPERTIES, explore_joint, stops_anytime
+from scheduler_explorer.joint_compact import explore_joint_compact
 from scheduler_explorer.kernel_codes import BitCodes
 from scheduler_explorer.promela import build_model
 from scheduler_explorer.spin import check_model
@@ -23,11 +24,25 @@ from scheduler_explorer.sweep import run_sweep, starts_for
 pytestmark = pytest.mark.skipif(not numba_available(), reason="joint graphs need the compiled kernel (numba)")
 
 
-def _compare(alg, n, m, **options):
+# both stores of a joint graph: every check below runs on each (the compact one must build the same graph)
+EXPLORERS = pytest.mark.parametrize("explore", [explore_joint, explore_joint_compact], ids=["graph", "compact"])
+
+
+def _anytime(m, starts, settings, **kw):
+    """The compact joint graph in which a robot may be stopped before it moved (``joint.stops_anytime``)."""
+    return explore_joint_compact(m, starts, stops_anytime(settings), **kw)
+
+
+# where only the positions matter (polygons, collisions, min_sum, deadlocks) the δ = 0 graph must agree too
+SAFETY_EXPLORERS = pytest.mark.parametrize("explore", [explore_joint, explore_joint_compact, _anytime],
+                                           ids=["graph", "compact", "anytime"])
+
+
+def _compare(alg, n, m, explore=explore_joint, **options):
     """(joint result, plain sweep) with every start's joint verdicts checked against the plain ones."""
     settings = ExploreSettings(get_algorithm(alg, options) if options else get_algorithm(alg))
     plain = run_sweep(n, m, settings, with_traces=False)
-    joint = explore_joint(m, [s.positions for s in plain.starts], settings)
+    joint = explore(m, [s.positions for s in plain.starts], settings)
     assert joint.complete and all(s.complete for s in plain.starts)
     for s in plain.starts:
         got = dict(joint.verdicts[s.positions])
@@ -54,10 +69,11 @@ SLOW_CASES = [("paper", 3, 18), ("paper", 4, 24), ("bug-no-free-path", 3, 12), (
               ("bug-longer-arc", 4, 24)]
 
 
+@EXPLORERS
 @pytest.mark.parametrize("case", CASES + [pytest.param(c, marks=pytest.mark.slow) for c in SLOW_CASES],
                          ids=lambda c: "-".join(map(str, c)))
-def test_joint_verdicts_are_the_plain_ones(case):
-    joint, plain = _compare(*case)
+def test_joint_verdicts_are_the_plain_ones(case, explore):
+    joint, plain = _compare(*case, explore=explore)
     assert joint.states < plain.total_states or plain.total_states < 100
     if case[0] in ("bug-no-free-path", "bug-longer-arc") and case[1] > 3:  # not all HOLDS: these bugs collide
         assert _refuted(plain, "collision_free") > 0
@@ -79,12 +95,13 @@ def _plain_polygons(m, start, settings):
 @pytest.mark.parametrize("alg,n,m", [("paper", 4, 16), ("bug-longer-arc", 4, 16), ("paper", 3, 18),
                                      pytest.param("paper", 5, 20, marks=pytest.mark.slow),
                                      pytest.param("bug-no-free-path", 5, 20, marks=pytest.mark.slow)])
-def test_joint_polygons_are_the_ones_each_start_stops_on(alg, n, m):
+@SAFETY_EXPLORERS
+def test_joint_polygons_are_the_ones_each_start_stops_on(alg, n, m, explore):
     # reaches_optimum at every n <= 5 holds for every algorithm here, so this checks the part of the
     # joint graph it rests on: each start's polygons, mapped back through the isometries on its edges
     settings = ExploreSettings(get_algorithm(alg))
     starts = starts_for("circle", n, m)
-    joint = explore_joint(m, starts, settings)
+    joint = explore(m, starts, settings)
     for p in starts:
         assert set(joint.polygons[p]) == _plain_polygons(m, p, settings), p
     if (alg, n, m) == ("paper", 4, 16):  # starts whose runs can stop on either of two polygons
@@ -92,25 +109,29 @@ def test_joint_polygons_are_the_ones_each_start_stops_on(alg, n, m):
 
 
 @pytest.mark.slow
-def test_joint_options_that_move_unsolvable_starts():
+@EXPLORERS
+def test_joint_options_that_move_unsolvable_starts(explore):
     # I3 and I6 starts moving: runs that break min_sum and wander, as the open starts of 6 @ 36 do
-    joint, plain = _compare("paper", 4, 16, unsolvable="proceed", i5="proceed")
+    joint, plain = _compare("paper", 4, 16, explore=explore, unsolvable="proceed", i5="proceed")
     assert plain.counts()["min_sum"] > 0
 
 
-def test_pinned_joint_state_counts():
-    # every start of 5 @ 20 in one graph: 4,954 states against the plain sweep's 32,009
+@EXPLORERS
+def test_pinned_joint_state_counts(explore):
+    # every start of 5 @ 20 in one graph: 4,954 states (21,243 transitions) against the plain sweep's 32,009
     s = ExploreSettings(get_algorithm("paper"))
-    assert explore_joint(20, starts_for("circle", 5, 20), s).states == 4954
+    got = explore(20, starts_for("circle", 5, 20), s)
+    assert (got.states, got.transitions) == (4954, 21243)
 
 
-def test_bound_leaves_later_roots_unknown_and_keeps_what_it_decides():
+@EXPLORERS
+def test_bound_leaves_later_roots_unknown_and_keeps_what_it_decides(explore):
     # roots are explored one after the other: the bound leaves the later ones (and those reaching a
     # state it left unexpanded) unknown; whatever the cut graph decides, the whole one decides alike
     starts = starts_for("circle", 5, 20)
-    r = explore_joint(20, starts, ExploreSettings(get_algorithm("bug-no-free-path"), max_states=1000))
+    r = explore(20, starts, ExploreSettings(get_algorithm("bug-no-free-path"), max_states=1000))
     assert not r.complete and r.states == 1000
-    full = explore_joint(20, starts, ExploreSettings(get_algorithm("bug-no-free-path")))
+    full = explore(20, starts, ExploreSettings(get_algorithm("bug-no-free-path")))
     assert full.complete
     got = [v for vs in r.verdicts.values() for _, v in vs]
     assert Verdict.UNKNOWN in got and Verdict.HOLDS in got and Verdict.REFUTED in got
@@ -119,11 +140,12 @@ def test_bound_leaves_later_roots_unknown_and_keeps_what_it_decides():
             assert v == Verdict.UNKNOWN or v == w, (p, prop)
 
 
-def test_joint_rejects_what_it_cannot_run():
+@EXPLORERS
+def test_joint_rejects_what_it_cannot_run(explore):
     with pytest.raises(InputError):
-        explore_joint(12, [(0, 4, 8)], ExploreSettings(get_algorithm("paper"), domain="segment"))
+        explore(12, [(0, 4, 8)], ExploreSettings(get_algorithm("paper"), domain="segment"))
     with pytest.raises(InputError):
-        explore_joint(12, [(0, 4, 8), (0, 1, 2, 3)], ExploreSettings(get_algorithm("paper")))
+        explore(12, [(0, 4, 8), (0, 1, 2, 3)], ExploreSettings(get_algorithm("paper")))
 
 
 @hsettings(max_examples=200, deadline=None)
@@ -159,15 +181,17 @@ def test_full_canonical_form_is_one_per_class(data):
     assert tuple(sorted(bits.code(r) for r in moved(state, a, b))) == rep  # the isometry it reports
 
 
-@pytest.mark.parametrize("alg,shared", [("bug-no-free-path", False), ("paper", True)])
-def test_sweep_decides_the_starts_cut_by_the_bound_jointly(alg, shared):
+@pytest.mark.parametrize("alg,shared,store,anytime", [
+    ("bug-no-free-path", False, "graph", False), ("paper", True, "graph", False), ("bug-no-free-path", False, "compact", False),
+    ("paper", True, "compact", False), ("bug-no-free-path", False, "compact", True), ("paper", True, "compact", True)])
+def test_sweep_decides_the_starts_cut_by_the_bound_jointly(alg, shared, store, anytime):
     # 5 @ 20 with a bound of 40 states per start: starts stop at it, and the joint graph of those
     # gives them the verdicts of the unbounded sweep; the other verdicts and starts are untouched
     n, m = 5, 20
     full = run_sweep(n, m, ExploreSettings(get_algorithm(alg)), with_traces=False)
     cut = run_sweep(n, m, ExploreSettings(get_algorithm(alg), max_states=40), with_traces=False, shared=shared)
     got = run_sweep(n, m, ExploreSettings(get_algorithm(alg), max_states=40), with_traces=False, shared=shared,
-                    joint=1_000_000)
+                    joint=1_000_000, joint_store=store, joint_stops_anytime=anytime)
     opened = [s for s in cut.starts if any(s.verdict(p) == Verdict.UNKNOWN for p in JOINT_PROPERTIES)]
     assert opened and got.joint[0] == len(opened) and got.joint[3]
     assert all(c.verdict(p) != Verdict.UNKNOWN for c in got.starts for p in ("collision_free", "min_sum", "reaches_optimum"))
@@ -185,10 +209,11 @@ def test_sweep_decides_the_starts_cut_by_the_bound_jointly(alg, shared):
     ("bug-longer-arc", 4, 16, [(0, 1, 3, 5), (0, 1, 4, 6)]),
     ("paper", 5, 20, [(0, 1, 3, 6, 10), (0, 2, 3, 7, 12)]),
 ])
-def test_joint_verdicts_are_spins(alg, n, m, starts):
+@SAFETY_EXPLORERS
+def test_joint_verdicts_are_spins(alg, n, m, starts, explore):
     # SPIN searches each start's whole unreduced state space; the joint graph has them all at once
     settings = ExploreSettings(get_algorithm(alg))
-    joint = explore_joint(m, starts, settings)
+    joint = explore(m, starts, settings)
     for p in starts:
         spin = check_model(build_model(m, p, ExploreSettings(get_algorithm(alg), reduction="none"))).verdicts()
         got = dict(joint.verdicts[p])
@@ -209,3 +234,51 @@ def test_root_budget_drops_the_roots_that_outgrow_it():
     for p, vs in some.verdicts.items():
         for (prop, v), (_, w) in zip(vs, full.verdicts[p]):
             assert v == Verdict.UNKNOWN or v == w, (p, prop)
+
+
+@pytest.mark.parametrize("alg,n,m,bound,budget", [("paper", 4, 24, None, None), ("bug-no-free-path", 5, 20, None, None),
+                                                  ("paper", 5, 20, 3000, None), ("paper", 5, 30, 60_000, 2000)])
+def test_compact_store_builds_the_same_graph(alg, n, m, bound, budget):
+    # the same states and edges in the same order: the same counts, polygons and verdicts, also where
+    # the bound cuts the graph and where roots that outgrow their budget are dropped again
+    settings = ExploreSettings(get_algorithm(alg), **({} if bound is None else {"max_states": bound}))
+    starts = starts_for("circle", n, m)
+    a = explore_joint(m, starts, settings, root_budget=budget)
+    stats = {}
+    b = explore_joint_compact(m, starts, settings, root_budget=budget, stats=stats)
+    assert (a.states, a.complete, a.verdicts, a.polygons) == (b.states, b.complete, b.verdicts, b.polygons)
+    if a.complete:
+        assert a.transitions == b.transitions
+    assert stats["bytes"] < 100 * b.states + 8 * 4096
+
+
+def test_sweep_refuses_an_unknown_joint_store():
+    with pytest.raises(InputError):
+        run_sweep(3, 12, ExploreSettings(get_algorithm("paper")), joint=1000, joint_store="disk")
+
+
+@pytest.mark.parametrize("case", CASES + [("paper", 5, 30)] + [pytest.param(c, marks=pytest.mark.slow) for c in SLOW_CASES],
+                         ids=lambda c: "-".join(map(str, c)))
+def test_stopping_before_the_first_tick_keeps_the_safety_verdicts(case):
+    # joint.stops_anytime: at δ = 0 every start has the plain δ = 1 verdicts of collision_free, min_sum
+    # and reaches_optimum, stops on the same polygons and reaches a deadlock iff it does at δ = 1
+    alg, n, m = case
+    settings = ExploreSettings(get_algorithm(alg))
+    plain = run_sweep(n, m, settings, with_traces=False)
+    starts = [s.positions for s in plain.starts]
+    exact = explore_joint_compact(m, starts, settings)
+    anytime = _anytime(m, starts, settings)
+    assert anytime.complete and anytime.states < exact.states
+    assert anytime.polygons == exact.polygons
+    for s in plain.starts:
+        got, ref = dict(anytime.verdicts[s.positions]), dict(exact.verdicts[s.positions])
+        for p in ("collision_free", "min_sum", "reaches_optimum"):
+            assert got[p] == s.verdict(p), (s.positions, p)
+        assert got["terminates"] in (Verdict.UNKNOWN, Verdict.REFUTED)
+        assert (got["terminates"] == Verdict.REFUTED) == (ref["terminates"] == Verdict.REFUTED), s.positions
+
+
+def test_stops_anytime_only_changes_delta_one():
+    s = ExploreSettings(get_algorithm("paper"))
+    assert stops_anytime(s).delta == 0 and stops_anytime(stops_anytime(s)) == stops_anytime(s)
+    assert stops_anytime(ExploreSettings(get_algorithm("paper"), delta=2)).delta == 2
