@@ -112,17 +112,9 @@ def reached_polygons(reach: int, tr: int, n: int, m: int) -> tuple[tuple[int, ..
     return tuple(tuple(o + k * side for k in range(n)) for o in offs)
 
 
-def explore_joint(ticks: int, starts, settings: ExploreSettings, oracle=None, root_budget: int | None = None) -> JointResult:
-    """The joint graph of ``starts`` (circle, ASYNC, the class cache; ``settings.max_states`` bounds the
-    whole graph) and the verdicts of ``JOINT_PROPERTIES`` for each start.
-
-    The roots are explored one after the other, in the order given.  ``root_budget``: a root whose
-    new states outgrow it is dropped again, its states and edges removed, and left
-    unknown, so that one huge root does not use up the bound of the ones after it; the states it
-    had made count against ``settings.max_states`` all the same, which so bounds the work."""
-    starts = [tuple(sorted(p)) for p in starts]
-    if not starts:
-        return JointResult(0, 0, True, {}, {})
+def joint_inputs(ticks: int, starts, settings: ExploreSettings, oracle=None):
+    """What a joint graph of the (sorted, non-empty) ``starts`` needs, for either store: (n, m, spec, oracle,
+    bit codes, each start's stored row and isometry, the class arrays, the goal masks, the rule tables)."""
     n, m = len(starts[0]), ticks
     if (settings.domain != "circle" or settings.scheduler != "async" or not settings.cache
             or any(len(p) != n for p in starts) or not kernel_fits(n, m, True, settings.delta)):
@@ -135,9 +127,22 @@ def explore_joint(ticks: int, starts, settings: ExploreSettings, oracle=None, ro
         spec.config(p)  # validates
     bits = BitCodes.get(m, True, settings.delta)
     rows = {p: _canon_row(bits, p, n, m) for p in starts}
-    tbl = class_arrays(oracle, n)
     goals_mask = _np.array(sorted(goal_masks(spec, n)), _np.int64)
-    rules = bits.rule_tables(settings.rigid)
+    return (n, m, spec, oracle, bits, rows, class_arrays(oracle, n), goals_mask, bits.rule_tables(settings.rigid))
+
+
+def explore_joint(ticks: int, starts, settings: ExploreSettings, oracle=None, root_budget: int | None = None) -> JointResult:
+    """The joint graph of ``starts`` (circle, ASYNC, the class cache; ``settings.max_states`` bounds the
+    whole graph) and the verdicts of ``JOINT_PROPERTIES`` for each start.
+
+    The roots are explored one after the other, in the order given.  ``root_budget``: a root whose
+    new states outgrow it is dropped again, its states and edges removed, and left
+    unknown, so that one huge root does not use up the bound of the ones after it; the states it
+    had made count against ``settings.max_states`` all the same, which so bounds the work."""
+    starts = [tuple(sorted(p)) for p in starts]
+    if not starts:
+        return JointResult(0, 0, True, {}, {})
+    n, m, spec, oracle, bits, rows, tbl, goals_mask, rules = joint_inputs(ticks, starts, settings, oracle)
     run = None
     index: dict[tuple[int, ...], int] = {}  # root row -> its state
     dropped = n_dropped = 0  # states of the roots dropped again, and how many roots

@@ -36,19 +36,10 @@ from __future__ import annotations
 import numpy as _np
 
 from model.costs import matching_cost
-from model.errors import InputError
 from scheduler_explorer import kernel as K
-from scheduler_explorer.goals import goal_masks
-from scheduler_explorer.joint import (
-    JointResult,
-    _canon_row,
-    _verdicts,
-    reached_polygons,
-)
-from scheduler_explorer.kernel_codes import BitCodes
-from scheduler_explorer.loop_compiled import class_arrays, fill_classes
-from scheduler_explorer.oracle import CachedOracle, DomainSpec
-from scheduler_explorer.settings import ExploreSettings, kernel_fits
+from scheduler_explorer.joint import JointResult, _verdicts, joint_inputs, reached_polygons
+from scheduler_explorer.loop_compiled import fill_classes
+from scheduler_explorer.settings import ExploreSettings
 
 _njit = K._njit
 C_LOOPS = 8  # ctr: states with a null Look (a self-loop, one transition each, as ``explore_joint`` counts them)
@@ -413,22 +404,8 @@ def explore_joint_compact(ticks: int, starts, settings: ExploreSettings, oracle=
     starts = [tuple(sorted(p)) for p in starts]
     if not starts:
         return JointResult(0, 0, True, {}, {})
-    n, m = len(starts[0]), ticks
-    if (settings.domain != "circle" or settings.scheduler != "async" or not settings.cache
-            or any(len(p) != n for p in starts) or not kernel_fits(n, m, True, settings.delta)):
-        raise InputError("a joint graph needs circle starts of one n, the ASYNC scheduler, the class cache "
-                         "and the compiled kernel's grid")
-    spec = DomainSpec("circle", m)
-    if oracle is None:
-        oracle = CachedOracle(settings.algorithm, spec)
-    for p in starts:
-        spec.config(p)  # validates
-    bits = BitCodes.get(m, True, settings.delta)
-    rows = {p: _canon_row(bits, p, n, m) for p in starts}
-    tbl = class_arrays(oracle, n)
-    goals_mask = _np.array(sorted(goal_masks(spec, n)), _np.int64)
+    n, m, spec, oracle, bits, rows, tbl, goals_mask, rules = joint_inputs(ticks, starts, settings, oracle)
     side = m // n if m % n == 0 else 1  # no regular n-gon on the grid: then there are no goal states
-    rules = bits.rule_tables(settings.rigid)
     bound = settings.max_states
     store = CompactStore(n, bound)
     ctr = store.ctr
