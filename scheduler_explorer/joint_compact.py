@@ -85,6 +85,24 @@ def k_add(keys, htab, row, n, CB, ctr, reach, max_states):
 
 
 @_njit
+def k_edge(keys, htab, row, n, CB, ctr, reach, max_states, edst, etr, tr, first_edge, idx):
+    """``k_add`` of a successor of state ``idx`` and its edge (isometry ``tr``): (index, added).  Index -1:
+    the bound is reached: the expansion of ``idx`` is undone (its edges from ``first_edge`` on) and the
+    search ends at ``idx``, incomplete."""
+    j, added = k_add(keys, htab, row, n, CB, ctr, reach, max_states)
+    if j < 0:
+        ctr[K.C_NE] = first_edge
+        ctr[K.C_COMPLETE] = 0
+        ctr[K.C_IDX] = idx
+        return j, added
+    ne = ctr[K.C_NE]
+    edst[ne] = j
+    etr[ne] = tr
+    ctr[K.C_NE] = ne + 1
+    return j, added
+
+
+@_njit
 def k_rehash_keys(keys, ns, htab):
     htab[:] = -1
     size = htab.shape[0]
@@ -192,16 +210,9 @@ def k_explore_compact(n, m, F, rule_move, rule_to, rule_wrap, rule_stop, rule_lo
                         row[q] = codes[q]
                     row[i] = c + rule_look[t, (wd[i, o] + 1) >> 1]
                     tr = K.k_canon_tied(row, n, m, F, pos, gr, sg, sh, an, img, best)  # the positions are the state's
-                    j, added = k_add(keys, htab, row, n, CB, ctr, reach, max_states)
+                    j, added = k_edge(keys, htab, row, n, CB, ctr, reach, max_states, edst, etr, tr, eptr[idx], idx)
                     if j < 0:
-                        ctr[K.C_NE] = eptr[idx]
-                        ctr[K.C_COMPLETE] = 0
-                        ctr[K.C_IDX] = idx
                         return K.K_DONE
-                    ne = ctr[K.C_NE]
-                    edst[ne] = j
-                    etr[ne] = tr
-                    ctr[K.C_NE] = ne + 1
                 continue
             y = rule_to[c]
             for q in range(n):
@@ -211,16 +222,9 @@ def k_explore_compact(n, m, F, rule_move, rule_to, rule_wrap, rule_stop, rule_lo
             if hit or rule_wrap[c]:
                 K.k_sort_row(row, n)
             tr = K.k_canon_full(row, n, m, F, posl, grl, canonl, img, best)
-            j, added = k_add(keys, htab, row, n, CB, ctr, reach, max_states)
+            j, added = k_edge(keys, htab, row, n, CB, ctr, reach, max_states, edst, etr, tr, eptr[idx], idx)
             if j < 0:
-                ctr[K.C_NE] = eptr[idx]
-                ctr[K.C_COMPLETE] = 0
-                ctr[K.C_IDX] = idx
                 return K.K_DONE
-            ne = ctr[K.C_NE]
-            edst[ne] = j
-            etr[ne] = tr
-            ctr[K.C_NE] = ne + 1
             if hit:
                 if added:
                     reach[j] |= b_coll
@@ -232,16 +236,9 @@ def k_explore_compact(n, m, F, rule_move, rule_to, rule_wrap, rule_stop, rule_lo
                     row[q] = codes[q]
                 row[i] = rule_stop[c]
                 tr = K.k_canon_tied(row, n, m, F, pos, gr, sg, sh, an, img, best)
-                j, added = k_add(keys, htab, row, n, CB, ctr, reach, max_states)
+                j, added = k_edge(keys, htab, row, n, CB, ctr, reach, max_states, edst, etr, tr, eptr[idx], idx)
                 if j < 0:
-                    ctr[K.C_NE] = eptr[idx]
-                    ctr[K.C_COMPLETE] = 0
-                    ctr[K.C_IDX] = idx
                     return K.K_DONE
-                ne = ctr[K.C_NE]
-                edst[ne] = j
-                etr[ne] = tr
-                ctr[K.C_NE] = ne + 1
         if null_look:
             ctr[C_LOOPS] += 1
         idx += 1
