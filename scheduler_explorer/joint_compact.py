@@ -84,6 +84,8 @@ def k_add(keys, htab, row, n, CB, ctr, reach, max_states):
     return ns, True
 
 
+# kernel.py's k_explore keeps its store-and-record steps inline (a helper cost it 30%); here one helper
+# measured no slower than the three inline copies: the 6 @ 24 joint graph (1,116,297 states) in 9.6 s both.
 @_njit
 def k_edge(keys, htab, row, n, CB, ctr, reach, max_states, edst, etr, tr, first_edge, idx):
     """``k_add`` of a successor of state ``idx`` and its edge (isometry ``tr``): (index, added).  Index -1:
