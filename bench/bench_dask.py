@@ -41,6 +41,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import pickle
 import resource
 import subprocess
 import sys
@@ -226,6 +227,9 @@ def main(argv=None) -> int:
                     help="every start (no stride), with the summaries of explored starts (run_sweep(shared=True): "
                          "verdicts only, no traces): the whole sweep end to end")
     ap.add_argument("--no-probe", action="store_true", help="skip the probe of how two processes share this machine")
+    ap.add_argument("--table-file", metavar="FILE",
+                    help="keep the decision table of all classes in FILE (a pickle): computed and written if FILE does "
+                         "not exist, read from it if it does (its settings are checked as any table's)")
     args = ap.parse_args(argv)
 
     from scheduler_explorer.loop_compiled import COMPILE_NOTICE, warm_up
@@ -249,8 +253,16 @@ def main(argv=None) -> int:
             print(f"two processes at once ({name}): {alone:.2f} CPU s alone, {together:.2f} CPU s each together: "
                   f"a second process adds {2 * alone / together - 1:.2f} of one")
     table, t_wall, t_cpu = None, 0.0, 0.0  # the table of all classes, and what it cost (in the totals once)
-    if args.table == "all":
+    if args.table == "all" and args.table_file and os.path.exists(args.table_file):
+        with open(args.table_file, "rb") as f:
+            table, t_wall, t_cpu = pickle.load(f)
+        print(f"decision table read from {os.path.basename(args.table_file)} (as computed then:)")
+    elif args.table == "all":
         table, t_wall, t_cpu = class_table(settings, args.n, args.ticks, everything)
+        if args.table_file:
+            with open(args.table_file, "wb") as f:
+                pickle.dump((table, t_wall, t_cpu), f, protocol=pickle.HIGHEST_PROTOCOL)
+    if args.table == "all":
         print(f"decision table of all {len(table.facts):,} classes: {t_wall:.1f} s wall on {os.cpu_count()} workers, "
               f"{t_cpu:.1f} s of worker CPU (computed once; every run below gets it before exploring)")
     rows = []

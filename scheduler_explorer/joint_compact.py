@@ -22,8 +22,12 @@ per state on 6 @ 36) = 66 bytes per state while the graph grows; about 8 + 8 + 5
 while the edges are reversed, then 8 + 8 + 5 per edge + 5 (the queue).  At δ = 0
 (``joint.stops_anytime``) a state has more edges (9.6 on 6 @ 36): 50,000,000 states peaked at
 5,945 MiB resident, about 125 bytes per state.  Arrays are allocated once at the bound and filled as the
-graph grows (the operating system backs only the pages written), except the hash table, which
-doubles with a rehash, and the edges, which grow by half.  The expansion is ``k_explore``'s
+graph grows (the operating system backs only the pages written), the edges at ``EDGES_PER_STATE``
+per state of the bound (they grow by half only past it: a copy of the largest array, at the worst
+moment), except the hash table, which doubles with a rehash.  ``spill`` (a directory): the forward
+edges go to an unlinked file there while they are reversed, read once in order through the page
+cache, so the peak is the reversed edges and three words per state (about 72 bytes per state at
+δ = 0), not both edge lists (about 120).  The expansion is ``k_explore``'s
 with ``full`` (the same helpers of ``kernel``: canonical form, class lookups, the step rule's
 tables, in the same order of successors; a Look or a Stop leaves the positions as they are, so
 their canonical form is the state's, computed once: ``kernel.k_canon_tied``), so the states, their numbering and the edges are
@@ -43,7 +47,7 @@ from scheduler_explorer.settings import ExploreSettings
 
 _njit = K._njit
 C_LOOPS = 8  # ctr: states with a null Look (a self-loop, one transition each, as ``explore_joint`` counts them)
-EDGES_PER_STATE = 6  # first room for edges, per state of the bound (6 @ 36 has about 5.2)
+EDGES_PER_STATE = 12  # room for edges per state of the bound, backed as written (6 @ 36: 5.2 at δ = 1, 9.6 at δ = 0)
 
 
 @_njit
@@ -337,9 +341,8 @@ class CompactStore:
         self.reach = _np.empty(room, _np.int64)
         self.eptr = _np.empty(room + 1, _np.int64)
         self.htab = _np.full(1 << 10, -1, _np.int32)
-        self.edst = _np.empty(max(1024, EDGES_PER_STATE * min(bound, 1 << 20)), _np.int32)
+        self.edst = _np.empty(max(1024, EDGES_PER_STATE * bound), _np.int32)
         self.etr = _np.empty(len(self.edst), _np.int8)
-        self.edge_room = EDGES_PER_STATE * bound
         self.ctr = _np.zeros(9, _np.int64)
         self.ctr[K.C_COMPLETE] = 1
         self.need = _np.zeros(K.NEED_MAX, _np.int64)
@@ -357,9 +360,7 @@ class CompactStore:
         k_rehash_keys(self.keys, int(self.ctr[K.C_NS]), self.htab)
 
     def _grow_edges(self):
-        # the first arrays are small and lazily backed; afterwards by half, not double, to keep the copy small
-        size = len(self.edst)
-        size = max(size + size // 2, min(self.edge_room, 2 * size)) if size < self.edge_room else size + size // 2
+        size = len(self.edst) + len(self.edst) // 2  # by half, not double: the copy holds both
         for name, dt in (("edst", _np.int32), ("etr", _np.int8)):
             old = getattr(self, name)
             new = _np.empty(size, dt)
@@ -389,6 +390,20 @@ class CompactStore:
             if self.ctr[K.C_NE] + 3 * n + 1 > len(self.edst):
                 self._grow_edges()
 
+    def spill_edges(self, ne: int, directory: str) -> None:
+        """The first ``ne`` forward edges moved to unlinked files in ``directory`` (mapped; the page cache
+        holds what it has room for)."""
+        import tempfile
+
+        for name in ("edst", "etr"):
+            old = getattr(self, name)
+            with tempfile.TemporaryFile(dir=directory) as f:
+                out = _np.memmap(f, dtype=old.dtype, mode="w+", shape=(max(ne, 1),))
+            out[:ne] = old[:ne]
+            setattr(self, name, None)
+            old = None
+            setattr(self, name, _np.asarray(out))
+
     def nbytes(self) -> int:
         """Bytes of the store as written so far (the untouched tails of the arrays are not backed)."""
         ns, ne = int(self.ctr[K.C_NS]), int(self.ctr[K.C_NE])
@@ -396,10 +411,14 @@ class CompactStore:
 
 
 def explore_joint_compact(ticks: int, starts, settings: ExploreSettings, oracle=None,
-                          root_budget: int | None = None, stats: dict | None = None) -> JointResult:
+                          root_budget: int | None = None, stats: dict | None = None,
+                          spill: str | None = None) -> JointResult:
     """``joint.explore_joint`` on the compact store: the same arguments and result (states,
     transitions, verdicts and polygons alike).  ``stats``, if given, receives the store's bytes at
-    its largest (``CompactStore.nbytes``), the states expanded and the states the worklist dequeued."""
+    its largest (``CompactStore.nbytes``), the states expanded, the states the worklist dequeued and
+    ``roots``: per root explored, in order, (start, states of the graph after it, whether it ran to its end;
+    a root dropped for its budget leaves the graph as it was).
+    ``spill``: a directory for the forward edges while they are reversed (see the module docstring)."""
     starts = [tuple(sorted(p)) for p in starts]
     if not starts:
         return JointResult(0, 0, True, {}, {})
@@ -411,6 +430,7 @@ def explore_joint_compact(ticks: int, starts, settings: ExploreSettings, oracle=
     index: dict[tuple[int, ...], int] = {}
     dropped = n_dropped = 0
     peak_bytes = 0
+    roots: list[tuple[tuple[int, ...], int, bool]] = []
     for p in starts:  # one root at a time, each to its end, as explore_joint
         row = rows[p][0]
         if row in index:
@@ -428,24 +448,28 @@ def explore_joint_compact(ticks: int, starts, settings: ExploreSettings, oracle=
         cut = left if root_budget is None else min(left, before[0] + root_budget)
         store.run(n, m, bits, rules, goals_mask, side, cut, oracle, tbl)
         peak_bytes = max(peak_bytes, store.nbytes())
-        if not ctr[K.C_COMPLETE]:
-            if root_budget is None:
-                break
+        done = bool(ctr[K.C_COMPLETE])
+        if not done and root_budget is not None:
             dropped += int(ctr[K.C_NS]) - before[0]
             store.truncate(*before)
             del index[row]
             n_dropped += 1
+        roots.append((p, int(ctr[K.C_NS]), done))
+        if not done and root_budget is None:
+            break
     complete = bool(ctr[K.C_COMPLETE]) and not n_dropped
     ns, ne = int(ctr[K.C_NS]), int(ctr[K.C_NE])
     expanded = ns if ctr[K.C_COMPLETE] else int(ctr[K.C_IDX])
     store.eptr[expanded] = ne
     store.keys = store.htab = None  # not needed any more: room for the reversed edges
+    if spill is not None:
+        store.spill_edges(ne, spill)
     rptr, rsrc, rtr = k_reverse(expanded, ns, store.eptr, store.edst, store.etr)
     store.eptr = store.edst = store.etr = None
     popped = k_close_reach(expanded, ns, store.reach, rptr, rsrc, rtr, side, m)
     rptr = rsrc = rtr = None
     if stats is not None:
-        stats.update(bytes=peak_bytes, popped=int(popped), expanded=expanded)
+        stats.update(bytes=peak_bytes, popped=int(popped), expanded=expanded, roots=roots)
     verdicts, polygons = {}, {}
     for p in starts:
         row, tr = rows[p]

@@ -30,7 +30,7 @@ Backends:
 * ``"dask"``: ``dask.distributed.Client(address)`` for a running scheduler,
   or, with ``address=None``, a ``LocalCluster`` of worker processes with one
   thread each (2 workers, or ``jobs`` when larger); the table is
-  broadcast with ``Client.scatter``, and a sweep's settings (which hold a
+  broadcast with ``Client.scatter`` as one pickle (``Whole``), and a sweep's settings (which hold a
   whole decision table for ``table:FILE``) go to each worker once, not
   with every task.  Each result is released as soon as it is received, so
   a sweep of 165,288 starts (8 @ 32) does not pile its results up in the
@@ -137,6 +137,11 @@ def _class_facts_chunk(args):
         canon = oracle.canonical(sorted(p))
         out[canon] = oracle.class_facts(canon)
     return out
+
+
+def _class_facts_whole(args):
+    """``_class_facts_chunk`` as one pickle for Dask (``Whole``)."""
+    return Whole(_class_facts_chunk(args))
 
 
 def _install(key: dict, ticks: int, with_traces: bool, table: dict | None, tag) -> None:
@@ -381,8 +386,8 @@ class DaskMapper:
         wchunks = [(key, ticks, with_traces, ch)
                    for ch in _chunks(starts, max(1, len(starts) // (8 * self.n_workers) or 1))]
         table: dict = {}
-        for f in as_completed(self.client.map(_class_facts_chunk, wchunks, pure=False)):
-            table.update(f.result())
+        for f in as_completed(self.client.map(_class_facts_whole, wchunks, pure=False)):
+            table.update(f.result().value)
         return ClassTable(_settings_of(key, ticks), table)
 
     def _sweep_futures(self, fn, items, size):
@@ -402,14 +407,15 @@ class DaskMapper:
                 table.update(self.class_table(key, ticks, with_traces, starts).facts)
         self.stats.update(classes=len(table), table_seconds=time.perf_counter() - t0,
                           table_cpu_seconds=sum(self.client.run(_cpu_seconds).values()))
-        # a list of one: a scattered dict would become one piece of data per key
-        table_f = self.client.scatter([table], broadcast=True)[0]
+        # Whole: Dask serialises a dict (a list, a tuple) element by element, which took 11 s for the 165,288
+        # classes of 8 @ 32 against 0.3 s for one pickle; hash=False: no token of all of it either (8 s more)
+        table_f = self.client.scatter([Whole(table)], broadcast=True, hash=False)[0]
         del table  # the workers have it; this process needs no copy
         tag = f"table-{os.getpid()}-{id(self)}-{next(self._tags)}"
         futures = []
         for key, ticks, with_traces, starts in groups:
             # a decision table (table:FILE) is in the settings: big at n = 8, and the same for every task
-            head = self.client.scatter([(key, ticks, with_traces)])[0]
+            head = self.client.scatter([Whole((key, ticks, with_traces))], hash=False)[0]
             chunks = _chunks(starts, size)
             futures += self.client.map(_run_sweep_chunk, [fn] * len(chunks), [head] * len(chunks), chunks,
                                        table=table_f, tag=tag, pure=False)
@@ -424,7 +430,14 @@ def _cpu_seconds() -> float:
     return r.ru_utime + r.ru_stime
 
 
+@dataclass(frozen=True)
+class Whole:
+    """A value Dask sends as one pickle (see ``DaskMapper._sweep_futures``)."""
+
+    value: object
+
+
 def _run_sweep_chunk(fn, head, starts, table=None, tag=None):
     """``_run_chunk`` for starts of one settings group, the settings given once (``head``)."""
-    key, ticks, with_traces = head
-    return _run_chunk(fn, [(key, ticks, p, with_traces) for p in starts], table, tag)
+    key, ticks, with_traces = head.value
+    return _run_chunk(fn, [(key, ticks, p, with_traces) for p in starts], None if table is None else table.value, tag)

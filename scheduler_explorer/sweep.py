@@ -283,20 +283,31 @@ def run_sweep(n: int, ticks: int, settings: ExploreSettings, mapper=map, with_tr
         _swap_kernel_hook(before)
     result.starts.sort(key=lambda s: s.positions)
     if joint and not result.interrupted and summaries_supported(settings, loop):
-        _decide_jointly(result, settings, joint, joint_root_budget, worker_for(key, ticks, False).oracle, joint_store,
-                        joint_stops_anytime)
+        decide_jointly(result, settings, joint, joint_root_budget, joint_store, joint_stops_anytime, loop=loop)
     return result
 
 
-def _decide_jointly(result: SweepResult, settings: ExploreSettings, bound: int, root_budget, oracle,
-                    store: str = "graph", stops_anytime: bool = False) -> None:
-    """``run_sweep``'s ``joint``: the open starts in one joint graph (``oracle``: this process's worker's)."""
+def decide_jointly(result: SweepResult, settings: ExploreSettings, bound: int, root_budget: int | None = None,
+                   store: str = "graph", stops_anytime: bool = False, loop: str | None = None,
+                   stats: dict | None = None, spill: str | None = None) -> None:
+    """``run_sweep``'s ``joint``, in this process (with its worker's decision cache), on a sweep's ``result``
+    (changed in place): the starts it left open, in one joint graph.  Callable after the sweep, once its
+    workers are gone and their memory is free.  ``stats`` and ``spill``: the compact store's
+    (``joint_compact.explore_joint_compact``)."""
     from dataclasses import replace
 
     from scheduler_explorer import joint as J
 
+    if store not in JOINT_STORES:
+        raise InputError(f"unknown joint store '{store}' (known: {', '.join(JOINT_STORES)})")
+    if not summaries_supported(settings, loop):
+        raise InputError("a joint graph needs a circle sweep on the compiled kernel")
+    oracle = worker_for(dict(result.settings, loop=requested_loop(loop), n=result.n), result.ticks, False).oracle
     if store == "compact":
-        from scheduler_explorer.joint_compact import explore_joint_compact as explore
+        from scheduler_explorer.joint_compact import explore_joint_compact
+
+        def explore(*args):
+            return explore_joint_compact(*args, stats=stats, spill=spill)
     else:
         explore = J.explore_joint
 

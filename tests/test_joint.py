@@ -19,7 +19,7 @@ from scheduler_explorer.kernel_codes import BitCodes
 from scheduler_explorer.promela import build_model
 from scheduler_explorer.spin import check_model
 from scheduler_explorer.settings import numba_available
-from scheduler_explorer.sweep import run_sweep, starts_for
+from scheduler_explorer.sweep import decide_jointly, run_sweep, starts_for
 
 pytestmark = pytest.mark.skipif(not numba_available(), reason="joint graphs need the compiled kernel (numba)")
 
@@ -250,6 +250,36 @@ def test_compact_store_builds_the_same_graph(alg, n, m, bound, budget):
     if a.complete:
         assert a.transitions == b.transitions
     assert stats["bytes"] < 100 * b.states + 8 * 4096
+
+
+def test_spilled_edges_and_the_growth_log(tmp_path):
+    # the forward edges read back from disk for the reversal give the same graph; the log has one row per
+    # root explored, its graph's states growing, the last one the graph's size
+    settings = ExploreSettings(get_algorithm("paper"), max_states=60_000)
+    starts = starts_for("circle", 5, 30)
+    plain, spilled = {}, {}
+    a = explore_joint_compact(30, starts, settings, root_budget=2000, stats=plain)
+    b = explore_joint_compact(30, starts, settings, root_budget=2000, stats=spilled, spill=str(tmp_path))
+    assert (a.states, a.transitions, a.complete, a.verdicts, a.polygons) == \
+        (b.states, b.transitions, b.complete, b.verdicts, b.polygons)
+    assert plain["roots"] == spilled["roots"] and list(tmp_path.iterdir()) == []  # the files were unlinked
+    sizes = [k for _, k, _ in plain["roots"]]
+    assert len(sizes) > 1 and sizes == sorted(sizes)
+    assert {p for p, _, _ in plain["roots"]} <= set(starts)
+
+
+def test_the_joint_stage_after_the_sweep_is_run_sweeps():
+    # decide_jointly on a finished sweep (its workers gone) changes it as run_sweep(joint=...) would
+    settings = ExploreSettings(get_algorithm("paper"), max_states=40)
+    inline = run_sweep(5, 20, settings, with_traces=False, shared=True, joint=1_000_000, joint_store="compact",
+                       joint_stops_anytime=True)
+    later = run_sweep(5, 20, settings, with_traces=False, shared=True)
+    stats = {}
+    decide_jointly(later, settings, 1_000_000, store="compact", stops_anytime=True, stats=stats)
+    assert later.joint == inline.joint and later.starts == inline.starts
+    assert stats["roots"][-1][1] == later.joint[1]
+    with pytest.raises(InputError):
+        decide_jointly(later, settings, 1000, store="disk")
 
 
 def test_sweep_refuses_an_unknown_joint_store():

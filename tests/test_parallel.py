@@ -175,7 +175,7 @@ def test_dask_precomputed_table_of_all_classes_changes_no_verdict(fast_4_16):
 def test_a_sweep_chunk_gets_its_settings_once():
     key = dict(sweep_mod.settings_key(FAST), loop="auto", n=3)
     starts = starts_for("circle", 3, 12)
-    one = parallel._run_sweep_chunk(sweep_mod.explore_one, (key, 12, True), starts)
+    one = parallel._run_sweep_chunk(sweep_mod.explore_one, parallel.Whole((key, 12, True)), starts)
     assert one == parallel._run_chunk(sweep_mod.explore_one, [(key, 12, p, True) for p in starts])
 
 
