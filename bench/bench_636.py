@@ -68,6 +68,10 @@ def main(argv=None) -> int:
     p.add_argument("--stage1", metavar="FILE", help="stage 1's result: read from FILE if it exists, else written there")
     p.add_argument("--spill", metavar="DIR", help="a directory for the forward edges while they are reversed")
     args = p.parse_args(argv)
+    from scheduler_explorer.loop_compiled import COMPILE_NOTICE, warm_up
+
+    # compiled (or loaded) before any clock runs, the joint graphs' functions too: never a silent compile
+    warm_up(lambda: print(COMPILE_NOTICE, file=sys.stderr, flush=True), joint=True)
     settings = ExploreSettings(get_algorithm("paper"), max_states=args.per_start)
     starts = starts_for("circle", args.n, args.ticks)
     if args.only:

@@ -247,10 +247,11 @@ def explore_compiled(start, settings, sem, oracle, polys, group, canon, d_start,
 COMPILE_NOTICE = "compiling the explorer's kernel with numba, once (it is cached for later runs): 5 to 15 s on an idle core"
 
 
-def warm_up(on_compile=None) -> bool:
+def warm_up(on_compile=None, joint: bool = False) -> bool:
     """Has numba compile the kernel and the compiled graph functions, or load them from its cache, before an
     exploration needs them.  ``on_compile()`` is called once, just before numba starts compiling, and never when
-    everything loads from the cache; returns whether anything was compiled.
+    everything loads from the cache; returns whether anything was compiled.  ``joint``: the joint graphs' own
+    functions too (``joint``, ``joint_compact``), which only ``run_sweep(joint=...)`` and its benchmark call.
 
     numba's cache (``cache=True``) is kept beside the package's sources (``__pycache__``), or in the user's cache
     directory where those are not writable (``NUMBA_CACHE_DIR`` overrides both).  numba compiles again after an
@@ -286,4 +287,12 @@ def warm_up(on_compile=None) -> bool:
         table.add(e.summary)
         scc_labels(2, _np.array([[0, 1, 0], [1, 0, 0]], _np.int32), 2)
         covering_walk([0, 1], [(0, 1), (1, 0)])
+        if joint:
+            from scheduler_explorer.joint import explore_joint, stops_anytime
+            from scheduler_explorer.joint_compact import explore_joint_compact
+
+            s = ExploreSettings(get_algorithm("paper", {}))
+            explore_joint(12, [(0, 1, 3), (0, 1, 2)], s, root_budget=1)  # a root dropped: the rehash too
+            for settings in (s, stops_anytime(s)):
+                explore_joint_compact(12, [(0, 1, 3), (0, 1, 2)], settings, root_budget=1)
     return notice.compiled

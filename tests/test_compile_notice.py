@@ -88,6 +88,31 @@ print(len(names), *names)
 """
 
 
+_JOINT_WARM_THEN_COUNT = """
+import numba.core.event as ev
+from scheduler_explorer.loop_compiled import warm_up
+from model.algorithms.registry import get_algorithm
+from scheduler_explorer.explorer import ExploreSettings
+from scheduler_explorer.sweep import run_sweep
+print(warm_up(joint=True))
+""" + _LISTENER + """ev.register("numba:compile", Count())
+s = ExploreSettings(get_algorithm("paper"), max_states=40)
+for store, anytime, budget in (("graph", False, None), ("compact", False, 500), ("compact", True, None)):
+    r = run_sweep(5, 20, s, with_traces=False, shared=True, joint=10 ** 6, joint_store=store,
+                  joint_stops_anytime=anytime, joint_root_budget=budget)
+    assert r.joint is not None
+print(len(names), *names)
+"""
+
+
+@pytest.mark.slow
+def test_the_joint_warm_up_covers_the_joint_graphs(tmp_path):
+    # a fresh cache: a function the warm-up missed would compile later (with a warm cache it would load
+    # silently, and this could not fail)
+    out = _python(_JOINT_WARM_THEN_COUNT, _env(tmp_path / "numba"))
+    assert out[0] == "True" and out[1:] == ["0"], out
+
+
 def test_after_the_warm_up_explorations_compile_nothing_more():
     """The warm-up reaches every compiled function the loops call (collisions, fair cycles, summaries, the
     segment), with their argument types: else a later compile would be silent."""
