@@ -301,7 +301,8 @@ class ClassTable:
 
 
 def _settings_of(key: dict, ticks: int) -> str:
-    return repr((sorted(key.items()), ticks))
+    # the state bound changes how far each start is explored, not the decisions of a class or its D*
+    return repr((sorted((k, v) for k, v in key.items() if k != "max_states"), ticks))
 
 
 class DaskMapper:

@@ -4,6 +4,7 @@ generic loop), a process pool and a Dask local cluster."""
 import itertools
 import random
 import time
+from dataclasses import replace
 
 import pytest
 
@@ -167,6 +168,12 @@ def test_dask_precomputed_table_of_all_classes_changes_no_verdict(fast_4_16):
         with make_mapper(1, "dask", cl.scheduler_address, table=table) as mp:
             with pytest.raises(InputError, match="other settings"):
                 run_sweep(4, 20, FAST, mapper=mp.map, starts=[(0, 1, 2, 3)])
+            with pytest.raises(InputError, match="other settings"):
+                run_sweep(4, 16, replace(FAST, algorithm=get_algorithm("bug-no-free-path")), mapper=mp.map,
+                          starts=[(0, 1, 2, 3)])
+            # another state bound: the same decisions, so the table serves
+            bounded = run_sweep(4, 16, replace(FAST, max_states=50), mapper=mp.map, starts=subset[:3])
+            assert [s.positions for s in bounded.starts] == sorted(subset[:3])
     assert r.starts == [s for s in fast_4_16.starts if s.positions in set(subset)]
     with pytest.raises(InputError, match="dask backend"):
         make_mapper(2, table=table)
