@@ -1,10 +1,10 @@
 """Every start of 6 robots on 36 ticks, decided (a script, not a test; issue 18, item 2).
 
-    nice -n 10 python bench/bench_636.py                     # the run of README's 6 @ 36 paragraph
+    python bench/bench_636.py --spill /var/tmp               # README's 6 @ 36: every start decided
     python bench/bench_636.py --per-start 50000 --joint 20000000 --only 2000   # a short look
     python bench/bench_636.py --stage1 s1.pickle --spill /var/tmp --joint 200000000   # stage 1 kept for reruns
 
-Two stages, one ``run_sweep`` call:
+Two stages (``run_sweep``, then ``sweep.decide_jointly``):
 
 1. the sweep with summaries (``run_sweep(shared=True)``), each start bounded by ``--per-start``
    states, on ``--jobs`` worker processes: it decides min_sum, target_invariance and terminates for

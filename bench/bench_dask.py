@@ -4,6 +4,7 @@
     python bench/bench_dask.py --workers 2 --stride 1000
     python bench/bench_dask.py --stride 1             # every start: many hours on a 2-core machine
     python bench/bench_dask.py --shared --workers 2   # every start, with summaries of explored starts
+    python bench/bench_dask.py --workers 2 --stride 1 --max-states 1000000 --table-file t.pickle   # end to end
 
 For each k it starts a scheduler (``dask scheduler``) and k workers (``dask worker ADDRESS --nworkers 1
 --nthreads 1``), separate processes that stand in for k machines and join through the scheduler's address,

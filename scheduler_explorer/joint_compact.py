@@ -26,8 +26,10 @@ graph grows (the operating system backs only the pages written), the edges at ``
 per state of the bound (they grow by half only past it: a copy of the largest array, at the worst
 moment), except the hash table, which doubles with a rehash.  ``spill`` (a directory): the forward
 edges go to an unlinked file there while they are reversed, read once in order through the page
-cache, so the peak is the reversed edges and three words per state (about 72 bytes per state at
-δ = 0), not both edge lists (about 120).  The expansion is ``k_explore``'s
+cache: file pages, which the kernel can drop, so what must stay in memory is the reversed edges and
+three words per state (about 72 bytes per state at δ = 0), not both edge lists (about 120).  Six
+robots on 36 ticks (bench/bench_636.py): 63,827,752 states, 612,729,817 edges, 7,478 MiB resident
+at the peak, the cached file pages included.  The expansion is ``k_explore``'s
 with ``full`` (the same helpers of ``kernel``: canonical form, class lookups, the step rule's
 tables, in the same order of successors; a Look or a Stop leaves the positions as they are, so
 their canonical form is the state's, computed once: ``kernel.k_canon_tied``), so the states, their numbering and the edges are

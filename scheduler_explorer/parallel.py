@@ -408,8 +408,8 @@ class DaskMapper:
                 table.update(self.class_table(key, ticks, with_traces, starts).facts)
         self.stats.update(classes=len(table), table_seconds=time.perf_counter() - t0,
                           table_cpu_seconds=sum(self.client.run(_cpu_seconds).values()))
-        # Whole: Dask serialises a dict (a list, a tuple) element by element, which took 11 s for the 165,288
-        # classes of 8 @ 32 against 0.3 s for one pickle; hash=False: no token of all of it either (8 s more)
+        # Whole: Dask serialises a dict (a list, a tuple) element by element, and hash=False: no token of all
+        # of it; for the 165,288 classes of 8 @ 32 the two took 11 s and 8 s before the first task could run
         table_f = self.client.scatter([Whole(table)], broadcast=True, hash=False)[0]
         del table  # the workers have it; this process needs no copy
         tag = f"table-{os.getpid()}-{id(self)}-{next(self._tags)}"
