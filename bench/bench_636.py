@@ -16,10 +16,12 @@ Two stages (``run_sweep``, then ``sweep.decide_jointly``):
    stopped before its first tick: ``joint.stops_anytime``, the same verdicts of collision_free,
    min_sum and reaches_optimum in fewer states) unless ``--exact-stops``; after stage 1's workers have
    ended (``sweep.decide_jointly``), so their memory is free for it.  ``--spill DIR``: the forward edges
-   go to disk while they are reversed (``joint_compact``: about 72 bytes per state at the peak, not 120).
+   go to disk while they are reversed (``joint_compact``: about 72 bytes per state must stay in memory,
+   not 120).
 
 ``--stage1 FILE`` keeps stage 1's result in FILE (a pickle, written if FILE does not exist, read if it
-does), so that stage 2 can be run again with another bound without stage 1's minutes.
+does and was written for the same --n, --ticks, --per-start and --only), so that stage 2 can be run
+again with another bound without stage 1's minutes.
 
 It prints the verdict counts per property, the states of each stage (the largest start of the
 sweep, the joint graph's states and transitions), the wall time of each stage and the peak resident
@@ -77,9 +79,14 @@ def main(argv=None) -> int:
     if args.only:
         starts = starts[::args.only]
     t0 = time.perf_counter()
+    made_for = (args.n, args.ticks, args.per_start, args.only)  # what stage 1's result depends on
     if args.stage1 and os.path.exists(args.stage1):
         with open(args.stage1, "rb") as f:
-            r, t_sweep = pickle.load(f)
+            r, t_sweep, was = pickle.load(f)
+        if was != made_for:
+            print(f"bench_636: {args.stage1} holds stage 1 for --n, --ticks, --per-start, --only = {was}, "
+                  f"not {made_for}", file=sys.stderr)
+            return 2
         print(f"stage 1 read from {os.path.basename(args.stage1)} (its time is the run's that wrote it)")
     else:
         last = [t0]
@@ -96,7 +103,7 @@ def main(argv=None) -> int:
         t_sweep = time.perf_counter() - t0
         if args.stage1:
             with open(args.stage1, "wb") as f:
-                pickle.dump((r, t_sweep), f, protocol=pickle.HIGHEST_PROTOCOL)
+                pickle.dump((r, t_sweep, made_for), f, protocol=pickle.HIGHEST_PROTOCOL)
     print(f"{args.n} @ {args.ticks}: {len(r.starts):,} starts; stage 1 (summaries, {args.per_start:,} states per start, "
           f"--jobs {args.jobs}): {r.total_states:,} states, largest start {max(s.states for s in r.starts):,}, "
           f"{sum(1 for s in r.starts if not s.complete):,} starts stopped at the bound, {t_sweep:.0f} s", flush=True)

@@ -252,8 +252,7 @@ def run_sweep(n: int, ticks: int, settings: ExploreSettings, mapper=map, with_tr
     δ = 0 where δ = 1 (``joint.stops_anytime``: the same verdicts of collision_free, min_sum and
     reaches_optimum, terminates only refuted by a deadlock, in fewer states).
     """
-    if joint_store not in JOINT_STORES:  # refused before the sweep, not after it
-        raise InputError(f"unknown joint store '{joint_store}' (known: {', '.join(JOINT_STORES)})")
+    _check_joint_store(joint_store)  # refused before the sweep, not after it
     starts = starts_for(settings.domain, n, ticks) if starts is None else starts
     result = SweepResult(settings_key(settings), ticks, n)
     key = dict(result.settings, loop=requested_loop(loop), n=n)  # what a worker needs besides the settings
@@ -298,8 +297,7 @@ def decide_jointly(result: SweepResult, settings: ExploreSettings, bound: int, r
 
     from scheduler_explorer import joint as J
 
-    if store not in JOINT_STORES:
-        raise InputError(f"unknown joint store '{store}' (known: {', '.join(JOINT_STORES)})")
+    _check_joint_store(store)
     if not summaries_supported(settings, loop):
         raise InputError("a joint graph needs a circle sweep on the compiled kernel")
     oracle = worker_for(dict(result.settings, loop=requested_loop(loop), n=result.n), result.ticks, False).oracle
@@ -328,6 +326,11 @@ def decide_jointly(result: SweepResult, settings: ExploreSettings, bound: int, r
 
 
 JOINT_STORES = ("graph", "compact")  # run_sweep's joint_store: joint.explore_joint, joint_compact's
+
+
+def _check_joint_store(store: str) -> None:
+    if store not in JOINT_STORES:
+        raise InputError(f"unknown joint store '{store}' (known: {', '.join(JOINT_STORES)})")
 SHARED_CHUNKS = 8  # tasks per D* layer of a shared sweep (each carries the summaries so far)
 
 
