@@ -48,7 +48,7 @@ from scheduler_explorer.properties import PROPERTY_NAMES  # noqa: E402
 from scheduler_explorer.sweep import decide_jointly, run_sweep, starts_for  # noqa: E402
 
 PER_START = 250_000  # states per start of the sweep with summaries (stage 1)
-JOINT_BOUND = 250_000_000  # states of the joint graph (stage 2): about 16 GiB on the compact store
+JOINT_BOUND = 250_000_000  # states of the joint graph (stage 2); 6 @ 36 is complete at 63,827,752 (δ = 0), about 7.5 GiB
 
 
 def _mib(who) -> float:
