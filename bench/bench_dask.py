@@ -164,11 +164,13 @@ def run_one(k: int, n: int, ticks: int, settings, starts, quiet: bool, table=Non
         used = cluster.worker_usage()
         load = os.getloadavg()[0]
     verdicts = Counter(v for s in result.starts for _, v in s.verdicts)
+    per_property = Counter((p, Verdict(v).word) for s in result.starts for p, v in s.verdicts)
     return {
         "workers": k, "starts": len(result.starts), "states": result.total_states,
         "transitions": result.total_transitions,
         "bound_hit": sum(not s.complete for s in result.starts),
         "verdicts": {Verdict(v).word: c for v, c in sorted(verdicts.items())},
+        "per_property": per_property,
         "table_classes": stats.get("classes"), "table_s": stats.get("table_seconds", 0.0),
         "table_cpu_s": stats.get("table_cpu_seconds", 0.0), "wall_s": wall,
         "worker_peak_mib": {w: u[0] for w, u in used.items()}, "worker_cpu_s": sum(u[1] for u in used.values()),
@@ -292,6 +294,10 @@ def main(argv=None) -> int:
     for r in rows:
         print(f"k={r['workers']}: verdicts {r['verdicts']}; worker peaks (MiB) "
               + ", ".join(f"{w} {v:,.0f}" for w, v in r["worker_peak_mib"].items()))
+    if rows:
+        counts = rows[0]["per_property"]
+        for prop in dict.fromkeys(p for p, _ in counts):
+            print(f"  {prop}: " + ", ".join(f"{w} {counts[prop, w]:,}" for w in sorted({w for q, w in counts if q == prop})))
     same = all(r["fingerprint"] == rows[0]["fingerprint"] for r in rows)
     print(f"identical results for every k: {'yes' if same else 'NO'}")
     print("load: the 1-minute load average of this machine at the end of each run (other work included)")
