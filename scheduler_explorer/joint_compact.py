@@ -24,7 +24,8 @@ while the edges are reversed, then 8 + 8 + 5 per edge + 5 (the queue).  At δ = 
 5,945 MiB resident, about 125 bytes per state.  Arrays are allocated once at the bound and filled as the
 graph grows (the operating system backs only the pages written), the edges at ``EDGES_PER_STATE``
 per state of the bound (they grow by half only past it: a copy of the largest array, at the worst
-moment), except the hash table, which doubles with a rehash.  ``spill`` (a directory): the forward
+moment; where the system refuses that much address space at once, from ``FIRST_EDGES``), except the
+hash table, which doubles with a rehash.  ``spill`` (a directory): the forward
 edges go to an unlinked file there while they are reversed, read once in order through the page
 cache: file pages, which the kernel can drop, so what must stay in memory is the reversed edges and
 three words per state (about 72 bytes per state at δ = 0), not both edge lists (about 120).  Six
@@ -50,6 +51,7 @@ from scheduler_explorer.settings import ExploreSettings
 _njit = K._njit
 C_LOOPS = 8  # ctr: states with a null Look (a self-loop, one transition each, as ``explore_joint`` counts them)
 EDGES_PER_STATE = 12  # room for edges per state of the bound, backed as written (6 @ 36: 5.2 at δ = 1, 9.6 at δ = 0)
+FIRST_EDGES = EDGES_PER_STATE << 20  # the room when the system refuses all of it at once (then grown by half)
 
 
 @_njit
@@ -343,8 +345,13 @@ class CompactStore:
         self.reach = _np.empty(room, _np.int64)
         self.eptr = _np.empty(room + 1, _np.int64)
         self.htab = _np.full(1 << 10, -1, _np.int32)
-        self.edst = _np.empty(max(1024, EDGES_PER_STATE * bound), _np.int32)
-        self.etr = _np.empty(len(self.edst), _np.int8)
+        try:
+            self.edst = _np.empty(max(1024, EDGES_PER_STATE * bound), _np.int32)
+            self.etr = _np.empty(len(self.edst), _np.int8)
+        except MemoryError:  # more address space than the system grants at once: start small, grow by half
+            self.edst = self.etr = None
+            self.edst = _np.empty(FIRST_EDGES, _np.int32)
+            self.etr = _np.empty(len(self.edst), _np.int8)
         self.ctr = _np.zeros(9, _np.int64)
         self.ctr[K.C_COMPLETE] = 1
         self.need = _np.zeros(K.NEED_MAX, _np.int64)

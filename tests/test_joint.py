@@ -268,6 +268,29 @@ def test_spilled_edges_and_the_growth_log(tmp_path):
     assert {p for p, _, _ in plain["roots"]} <= set(starts)
 
 
+def test_edges_start_small_where_the_whole_room_is_refused(monkeypatch):
+    # a system that will not map 12 edges per state of the bound at once: the store starts small and grows
+    # by half, to the same graph
+    import scheduler_explorer.joint_compact as JC
+
+    settings = ExploreSettings(get_algorithm("paper"), max_states=2_000_000)
+    starts = starts_for("circle", 5, 20)
+    want = explore_joint_compact(20, starts, settings)
+    real = JC._np.empty
+
+    def empty(shape, dtype=float):
+        if not isinstance(shape, tuple) and shape >= JC.EDGES_PER_STATE * settings.max_states:
+            raise MemoryError
+        return real(shape, dtype)
+
+    monkeypatch.setattr(JC._np, "empty", empty)
+    monkeypatch.setattr(JC, "FIRST_EDGES", 1024)  # 5 @ 20 has about 20,000 edges: it grows several times
+    store = JC.CompactStore(5, settings.max_states)
+    assert len(store.edst) == 1024
+    got = explore_joint_compact(20, starts, settings)
+    assert (got.states, got.transitions, got.verdicts) == (want.states, want.transitions, want.verdicts)
+
+
 def test_the_joint_stage_after_the_sweep_is_run_sweeps():
     # decide_jointly on a finished sweep (its workers gone) changes it as run_sweep(joint=...) would
     settings = ExploreSettings(get_algorithm("paper"), max_states=40)
