@@ -292,7 +292,7 @@ def warm_up(on_compile=None, joint: bool = False) -> bool:
             from scheduler_explorer.joint_compact import explore_joint_compact
 
             s = ExploreSettings(get_algorithm("paper", {}))
-            explore_joint(12, [(0, 1, 3), (0, 1, 2)], s, root_budget=1)  # a root dropped: the rehash too
-            for settings in (s, stops_anytime(s)):
+            explore_joint(12, [(0, 1, 3), (0, 1, 2)], s, root_budget=1)
+            for settings in (s, stops_anytime(s)):  # root_budget=1: a root dropped, so the compact rehash too
                 explore_joint_compact(12, [(0, 1, 3), (0, 1, 2)], settings, root_budget=1)
     return notice.compiled
