@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING
 
 from model.geometry import Ring, Transform
 from model.symmetry import symmetry_group
+from scheduler_explorer.off_grid import first_off_grid
 from scheduler_explorer.oracle import CachedOracle, DomainSpec, NaiveOracle
 from scheduler_explorer.reduction import FastCanonicalizer, Identity, NaiveCanonicalizer, stabiliser
 from scheduler_explorer.results import HOLDS, UNKNOWN, VIOLATED, Exploration  # noqa: F401  (the explorer's API)
@@ -92,12 +93,16 @@ def explore_with(start: tuple[int, ...], settings: ExploreSettings, sem: Semanti
     if chosen == "numba":
         from scheduler_explorer.loop_compiled import explore_compiled
 
-        return explore_compiled(start, settings, sem, oracle, polys, group, canon, d_start, allowed,
-                                summaries if circle else None)
-    if chosen == "python":
+        e = explore_compiled(start, settings, sem, oracle, polys, group, canon, d_start, allowed,
+                             summaries if circle else None)
+    elif chosen == "python":
         from scheduler_explorer.loop_compact import explore_compact
 
-        return explore_compact(start, settings, sem, oracle, polys, group, canon, d_start, allowed, limit)
-    from scheduler_explorer.loop_generic import explore_generic
+        e = explore_compact(start, settings, sem, oracle, polys, group, canon, d_start, allowed, limit)
+    else:
+        from scheduler_explorer.loop_generic import explore_generic
 
-    return explore_generic(start, settings, sem, oracle, polys, group, canon, d_start, allowed)
+        e = explore_generic(start, settings, sem, oracle, polys, group, canon, d_start, allowed)
+    if oracle.saw_off_grid:  # costs a pass over the states, so only where some class has such a Look
+        e.off_grid = first_off_grid(e.states, oracle, m)
+    return e

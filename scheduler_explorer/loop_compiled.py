@@ -80,7 +80,7 @@ def fill_classes(oracle, tbl: "ClassArrays", masks) -> None:
     """Class entries for canonical bit sets: from the oracle's class caches, computed there if new."""
     for cm in dict.fromkeys(int(x) for x in masks):
         canon = CachedOracle.positions_of_mask(cm)
-        got, dv = oracle.class_facts(canon)
+        got, dv, _ = oracle.class_facts(canon)  # off-grid Looks: the explorer finds them after the loop
         tbl.add(cm, got, dv)
 
 

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from model.algorithms.registry import Algorithm
 from model.costs import d_star
 from model.geometry import Ring, Segment, Transform
+from scheduler_explorer.off_grid import OffGridLook, off_grid_target, on_grid
 
 # (target, direction, polygon) in world coordinates.
 Choice = tuple[int, int, tuple[int, ...]]
@@ -42,17 +43,22 @@ def _distinct(choices) -> tuple[Choice | None, ...]:
     return tuple(out)
 
 
-def _world_choices(alg: Algorithm, spec: DomainSpec, positions: tuple[int, ...]) -> tuple[tuple[Choice, ...], ...]:
-    """For each robot (sorted index) the distinct decisions over both frame orientations."""
+def _world_choices(alg: Algorithm, spec: DomainSpec, positions: tuple[int, ...]):
+    """For each robot (sorted index) the distinct decisions over both frame orientations, and the Looks
+    whose target is not a tick (``off_grid``: listed as a null decision here, and returned apart)."""
     cfg = spec.config(positions)
     out = []
+    off = []
     for i in range(cfg.n):
         cs = []
         for o in (1, -1):
             d = alg.look_circle(cfg, i, o) if spec.domain == "circle" else alg.look_segment(cfg, i, o)
-            cs.append(None if d is None else (d.target, d.direction, d.polygon))
+            if d is not None and (t := off_grid_target(d.target)) is not None:
+                off.append(OffGridLook(positions[i], t))
+                d = None
+            cs.append(None if d is None else (on_grid(d.target), d.direction, tuple(on_grid(v) for v in d.polygon)))
         out.append(_distinct(cs))
-    return tuple(out)
+    return tuple(out), tuple(dict.fromkeys(off))
 
 
 def _dstar(spec: DomainSpec, positions) -> int:
@@ -68,9 +74,16 @@ class NaiveOracle:
 
     def __init__(self, alg: Algorithm, spec: DomainSpec):
         self.alg, self.spec = alg, spec
+        self.saw_off_grid = False  # whether some Look so far had a target off the grid
 
     def choices(self, positions: tuple[int, ...]) -> tuple[tuple[Choice, ...], ...]:
-        return _world_choices(self.alg, self.spec, positions)
+        got, off = _world_choices(self.alg, self.spec, positions)
+        self.saw_off_grid |= bool(off)
+        return got
+
+    def off_grid_at(self, positions) -> tuple[OffGridLook, ...]:
+        """The Looks of the robots at ``positions`` (sorted) whose target is not a tick."""
+        return _world_choices(self.alg, self.spec, tuple(positions))[1]
 
     def d_star(self, positions) -> int:
         return _dstar(self.spec, positions)
@@ -124,6 +137,7 @@ class CachedOracle:
         self._choices: dict = {}
         self._dstar: dict = {}
         self._dstar_by_positions: dict = {}  # sorted positions -> D*, evicted at max_exact
+        self._off: dict = {}  # canonical positions -> the class's off-grid Looks (only classes that have some)
         self.hits = 0
         self.misses = 0
         self.max_exact = max_exact
@@ -133,23 +147,52 @@ class CachedOracle:
         self.compiled: dict = {}  # n -> the class cache as arrays, for the explorer's compiled kernel
 
     def class_facts(self, canon: tuple[int, ...]):
-        """Decisions and D* of a canonical configuration (what the class caches hold), computed if new."""
+        """Decisions, D* and off-grid Looks of a canonical configuration (what the class caches hold),
+        computed if new."""
         got = self._choices.get(canon)
         if got is None:
-            self.misses += 1
-            got = _world_choices(self.alg, self.spec, canon)
-            self._choices[canon] = got
+            got = self._compute(canon)
         v = self._dstar.get(canon)
         if v is None:
             v = self._dstar[canon] = _dstar(self.spec, canon)
-        return got, v
+        return got, v, self._off.get(canon, ())
+
+    def _compute(self, canon: tuple[int, ...]):
+        self.misses += 1
+        got, off = _world_choices(self.alg, self.spec, canon)
+        self._choices[canon] = got
+        if off:
+            self._off[canon] = off
+        return got
 
     def install(self, facts) -> None:
-        """Take class facts computed elsewhere (``{canonical positions: (choices, d_star)}``, as ``class_facts``
-        returns them); facts already known are kept."""
-        for canon, (choices, dv) in facts.items():
+        """Take class facts computed elsewhere (``{canonical positions: (choices, d_star, off-grid Looks)}``, as
+        ``class_facts`` returns them); facts already known are kept."""
+        for canon, (choices, dv, *off) in facts.items():
             self._choices.setdefault(canon, choices)
             self._dstar.setdefault(canon, dv)
+            if off and off[0]:
+                self._off.setdefault(canon, off[0])
+
+    @property
+    def saw_off_grid(self) -> bool:
+        """Whether some class known to this cache has a Look whose target is not a tick."""
+        return bool(self._off)
+
+    def off_grid_at(self, positions) -> tuple[OffGridLook, ...]:
+        """The Looks of the robots at ``positions`` (sorted) whose target is not a tick, in world ticks."""
+        positions = tuple(positions)
+        canon, t = self._canon(positions)
+        if canon not in self._choices:
+            self._compute(canon)
+        off = self._off.get(canon, ())
+        if not off or canon == positions:
+            return off
+        m = self.spec.ticks
+        inv = t.inverse(m) if self.spec.domain == "circle" else t
+        wrap = (lambda x: x % m) if self.spec.domain == "circle" else (lambda x: x)
+        return tuple(OffGridLook(wrap(inv.sign * k.position + inv.shift), wrap(inv.sign * k.target + inv.shift))
+                     for k in off)
 
     def classes(self) -> tuple[tuple[int, ...], ...]:
         """The canonical configurations whose decisions were asked for so far: what an exploration with
@@ -215,9 +258,7 @@ class CachedOracle:
         canon, t = self._canon(positions)
         got = self._choices.get(canon)
         if got is None:
-            self.misses += 1
-            got = _world_choices(self.alg, self.spec, canon)
-            self._choices[canon] = got
+            got = self._compute(canon)
         else:
             self.hits += 1
         if canon == positions:

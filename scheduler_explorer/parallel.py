@@ -126,7 +126,7 @@ def _worker(key: dict, ticks: int, with_traces: bool):
 
 
 def _class_facts_chunk(args):
-    """Decisions and D* of the classes of some starts: {canonical positions: (choices, d_star)}."""
+    """Decisions, D* and off-grid Looks of the classes of some starts: {canonical positions: ``class_facts``}."""
     key, ticks, with_traces, starts = args
     w = _worker(key, ticks, with_traces)
     oracle = w.oracle

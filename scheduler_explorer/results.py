@@ -15,7 +15,8 @@ import numpy as np
 
 from model.geometry import Transform
 from model.verdicts import Verdict
-from scheduler_explorer.properties import PROPERTY_NAMES
+from scheduler_explorer.off_grid import OffGridState
+from scheduler_explorer.properties import PROPERTIES, PROPERTY_NAMES
 from scheduler_explorer.semantics import Semantics
 from scheduler_explorer.settings import ExploreSettings
 from scheduler_explorer.trace import build_trace
@@ -23,6 +24,7 @@ from scheduler_explorer.violations import Violation
 
 # the per-property verdicts; their values are the explorer's words ("holds", "violated", "unknown")
 HOLDS, VIOLATED, UNKNOWN = Verdict.HOLDS, Verdict.REFUTED, Verdict.UNKNOWN
+KINDS = {p.name: p.kind for p in PROPERTIES}
 
 
 @dataclass
@@ -48,6 +50,7 @@ class Exploration:
     canonicalizer: object
     summary: tuple | None = None  # (canonical bit set, targets, goal positions, flags): see "summaries of explored starts"
     leaves: int = 0  # all-idle states not explored further, being summarised starts
+    off_grid: OffGridState | None = None  # the first state with a Look off the grid (``off_grid``)
 
     @property
     def n_states(self) -> int:
@@ -60,9 +63,15 @@ class Exploration:
         return len(self.edges) + sum(1 for s in self.self_loops.values() if s)
 
     def verdict(self, prop: str) -> Verdict:
-        if prop in self.violations:
+        if prop in self.violations and (self.off_grid is None or KINDS[prop] == "always"):
             return VIOLATED
-        return HOLDS if self.complete else UNKNOWN
+        return HOLDS if self.complete and self.off_grid is None else UNKNOWN
+
+    def unknown_reason(self) -> str | None:
+        """Why a verdict of this exploration is UNKNOWN, if one is: an off-grid move, or the state bound."""
+        if self.off_grid is not None:
+            return self.off_grid.reason()
+        return None if self.complete else f"state bound of {self.settings.max_states:,} reached"
 
     def verdicts(self) -> dict[str, Verdict]:
         return {p: self.verdict(p) for p in PROPERTY_NAMES}
@@ -81,7 +90,7 @@ class Exploration:
         return g
 
     def trace(self, prop: str) -> dict | None:
-        if prop not in self.violations:
+        if self.verdict(prop) != VIOLATED:  # an off-grid move can leave a recorded violation UNKNOWN
             return None
         return build_trace(self, self.violations[prop])
 

@@ -21,6 +21,7 @@ from model.errors import InputError
 from model.geometry import Ring, all_rings, all_segments
 from model.verdicts import Verdict
 from scheduler_explorer.explorer import ExploreSettings, explore_start, make_oracle
+from scheduler_explorer.off_grid import NOT_TRACKED
 from scheduler_explorer.settings import choose_loop, requested_loop, summaries_supported
 from scheduler_explorer.properties import PROPERTY_NAMES
 
@@ -38,6 +39,7 @@ class StartResult:
     traces: tuple[tuple[str, dict], ...] = ()
     summary: tuple[int, int, int, int] | None = None  # with summaries (``run_sweep(shared=True)``) only
     joint: bool = False  # its unknown verdicts of joint.JOINT_PROPERTIES given to the joint graph (``run_sweep(joint=...)``)
+    off_grid: str | None = None  # ``OffGridState.reason()``: a Look off the grid made its verdicts UNKNOWN
 
     def verdict(self, prop: str) -> str:
         return dict(self.verdicts)[prop]
@@ -194,9 +196,10 @@ class _Worker:
         cls = class_of(Ring(self.ticks, positions)) if self.settings.domain == "circle" else "segment"
         traces = ()
         if self.with_traces:
-            traces = tuple((p, e.trace(p)) for p in PROPERTY_NAMES if p in e.violations)
+            traces = tuple((p, t) for p in PROPERTY_NAMES if (t := e.trace(p)) is not None)
         return StartResult(tuple(positions), cls, e.n_states, e.n_transitions, e.complete,
-                           tuple(e.verdicts().items()), traces, e.summary)
+                           tuple(e.verdicts().items()), traces, e.summary,
+                           off_grid=None if e.off_grid is None else e.off_grid.reason())
 
 
 _WORKERS: dict = {}
@@ -281,6 +284,8 @@ def run_sweep(n: int, ticks: int, settings: ExploreSettings, mapper=map, with_tr
     finally:
         _swap_kernel_hook(before)
     result.starts.sort(key=lambda s: s.positions)
+    if (result.shared or joint) and any(s.off_grid for s in result.starts):
+        raise InputError(NOT_TRACKED)
     if joint and not result.interrupted and summaries_supported(settings, loop):
         decide_jointly(result, settings, joint, joint_root_budget, joint_store, joint_stops_anytime, loop=loop)
     return result
@@ -317,6 +322,8 @@ def decide_jointly(result: SweepResult, settings: ExploreSettings, bound: int, r
     if stops_anytime:
         joint_settings = J.stops_anytime(joint_settings)
     found = explore(result.ticks, [result.starts[k].positions for k in open_], joint_settings, oracle, root_budget)
+    if oracle.saw_off_grid:
+        raise InputError(NOT_TRACKED)
     for k in open_:
         s = result.starts[k]
         got = dict(found.verdicts[s.positions])

@@ -9,6 +9,7 @@ returns a Decision in the same frame, or None for a null move.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from fractions import Fraction
 
 from model.geometry import Ring, Segment
 
@@ -34,14 +35,16 @@ class SegmentView:
 class Decision:
     """Move to ``target`` along ``direction`` (+1 clockwise / towards b, -1 the other way).
 
-    ``polygon`` is the target vertex set the algorithm fixed (for the segment,
-    the target points); ``routine`` names the paper's sub-algorithm that
-    decided.  All coordinates are in the frame the decision was made in.
+    ``target`` is an exact point, in ticks of the view's grid: an int, or a ``Fraction`` where the
+    algorithm's point is not a tick (the explorer reports such a move as off the grid; it never
+    rounds it).  ``polygon`` is the target vertex set the algorithm fixed (for the segment, the
+    target points); ``routine`` names the paper's sub-algorithm that decided.  All coordinates are
+    in the frame the decision was made in.
     """
 
-    target: int
+    target: int | Fraction
     direction: int
-    polygon: tuple[int, ...]
+    polygon: tuple[int | Fraction, ...]
     routine: str
 
 

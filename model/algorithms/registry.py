@@ -29,6 +29,10 @@ ALGORITHMS: Mapping[str, tuple[str | None, str]] = MappingProxyType({
     "repaired": (None, "a repaired MinSumUniformCircleFormation (model/algorithms/repaired.py, docs/repaired-algorithm.md); 1dMinSumL on the segment"),
 })
 REPAIRED = "repaired"  # not the paper's text, so it takes none of the options that read that text
+# Whose decision on (k*C, k*m ticks) is k times the decision on (C, m): only these are functions of the real
+# configuration, so only their grid runs are runs on the real circle (tests/test_grid_independence.py
+# checks both the members and the one that is not).  A decision table belongs to the grid it was made on.
+GRID_DEPENDENT = frozenset({REPAIRED})
 
 
 @dataclass(frozen=True)
@@ -41,6 +45,11 @@ class Algorithm:
     def options(self) -> dict[str, str]:
         """Every option in force (a fresh dict: the Algorithm itself stays immutable)."""
         return dict(self.option_items)
+
+    @property
+    def grid_independent(self) -> bool:
+        """Whether this algorithm is a function of real positions (see ``GRID_DEPENDENT``)."""
+        return self.table is None and self.name not in GRID_DEPENDENT
 
     @property
     def variant(self) -> str | None:
