@@ -31,7 +31,10 @@ def _identity(f):
 
 _njit = _nb.njit(cache=True, nogil=True) if _nb is not None else _identity
 
-K_DONE, K_NEED_CLASS, K_NEED_SPACE = 0, 1, 2
+K_DONE, K_NEED_CLASS, K_NEED_SPACE, K_PAUSE = 0, 1, 2, 3
+# K_PAUSE: back to Python after this many states however far the run has to go, because Python hears
+# Ctrl-C only between calls: at about 460,000 states/s that is a few times a second.
+PAUSE_STATES = 1 << 16
 # counters
 C_NS, C_NE, C_IDX, C_NGOAL, C_DEAD, C_COLL, C_COMPLETE, C_NEED = range(8)
 P_COLL, P_MIN, P_TI, P_TERM = 0, 1, 2, 3
@@ -441,7 +444,11 @@ def k_explore(n, m, circle, F, rule_move, rule_to, rule_wrap, rule_stop, rule_lo
     ecap = E.shape[0]
     gcap = goals.shape[0]
     idx = ctr[C_IDX]
+    resume = idx
     while idx < ctr[C_NS]:
+        if idx - resume >= PAUSE_STATES:
+            ctr[C_IDX] = idx
+            return K_PAUSE
         if term[idx]:
             idx += 1
             continue

@@ -158,6 +158,7 @@ class KernelRun:
             if status == K.K_NEED_CLASS:
                 fill_classes(oracle, tbl, self.need[:self.ctr[K.C_NEED]])
                 continue
+            # K_NEED_SPACE, or K_PAUSE (a KeyboardInterrupt can be raised here): grow what is short, go on
             if self.ctr[K.C_NS] + 3 * n + 1 > len(self.S):
                 self.grow(n, bits)
             if self.ctr[K.C_NE] + 3 * n + 1 > len(self.E):

@@ -94,10 +94,15 @@ def ignore_sigint():
 
 def end_pool(pool: ProcessPoolExecutor, cancel: bool) -> None:
     """Shut a pool down; after Ctrl-C (``cancel``) end its workers instead of waiting for them."""
-    if cancel:
-        for proc in list(getattr(pool, "_processes", {}).values()):
-            proc.terminate()
-    pool.shutdown(wait=not cancel, cancel_futures=True)
+    if not cancel:
+        pool.shutdown(wait=True, cancel_futures=True)
+        return
+    # No future of a pool whose workers are ended is cancelled first: Python 3.11's pool, finding them
+    # gone, sets an error on every pending future, and a cancelled one kills its manager thread with a
+    # traceback on stderr (InvalidStateError).
+    for proc in list((getattr(pool, "_processes", None) or {}).values()):
+        proc.terminate()
+    pool.shutdown(wait=False)
 
 
 def _fresh_worker():
@@ -257,12 +262,13 @@ class ProcessMapper:
                 done, pending = wait(pending, return_when=FIRST_COMPLETED)
                 for f in done:
                     yield from f.result()
-        except KeyboardInterrupt:
+        except (KeyboardInterrupt, GeneratorExit):  # GeneratorExit: the caller stopped reading (its Ctrl-C)
             self._interrupted = True
             raise
         finally:
-            for f in pending:
-                f.cancel()
+            if not self._interrupted:  # else the pool's workers are ended (``end_pool``)
+                for f in pending:
+                    f.cancel()
 
     def map(self, fn, iterable):
         items = list(iterable)
@@ -276,10 +282,15 @@ class ProcessMapper:
         # Sweep: the decision table of all the starts' classes first, in parallel.
         pool = self._new_pool()
         table: dict = {}
-        for key, ticks, with_traces, starts in _sweep_groups(items).values():
-            wchunks = [(key, ticks, with_traces, ch) for ch in _chunks(starts, max(1, len(starts) // (8 * self.jobs) or 1))]
-            for part in pool.map(_class_facts_chunk, wchunks):
-                table.update(part)
+        try:
+            for key, ticks, with_traces, starts in _sweep_groups(items).values():
+                wchunks = [(key, ticks, with_traces, ch) for ch in _chunks(starts, max(1, len(starts) // (8 * self.jobs) or 1))]
+                # futures, not pool.map, whose clean-up cancels them (see ``end_pool``)
+                for f in [pool.submit(_class_facts_chunk, w) for w in wchunks]:
+                    table.update(f.result())
+        except KeyboardInterrupt:
+            self._interrupted = True  # its workers are ended, not waited for (``__exit__``)
+            raise
         # Then the exploration, in fresh workers that start with the whole table.
         pool = self._new_pool(table)
         tag = f"table-{os.getpid()}-{next(self._tags)}"

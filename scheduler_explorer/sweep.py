@@ -265,6 +265,7 @@ def run_sweep(n: int, ticks: int, settings: ExploreSettings, mapper=map, with_tr
     sweep = f"{os.getpid()}-{time.time_ns()}"
     before = _swap_kernel_hook(None if progress is None else
                                (os.getpid(), lambda: progress(len(result.starts), len(starts), KernelNote())))
+    found = None
     try:
         for layer in tasks:
             if result.shared:
@@ -281,6 +282,8 @@ def run_sweep(n: int, ticks: int, settings: ExploreSettings, mapper=map, with_tr
             summaries += [r.summary for r in sorted(got, key=lambda r: r.positions) if r.summary is not None]
     except KeyboardInterrupt:
         result.interrupted = True
+        if hasattr(found, "close"):  # a pool's stream: closing it tells the pool to end its workers, not wait for them
+            found.close()
     finally:
         _swap_kernel_hook(before)
     result.starts.sort(key=lambda s: s.positions)

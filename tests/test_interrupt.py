@@ -258,3 +258,32 @@ def test_sigint_at_random_moments_leaves_a_consistent_report(tmp_path):
         report = assert_consistent(tmp_path / f"r{k}", 4, 16, 8)
         seen["none" if report is None else "complete" if report["complete"] else "partial"] += 1
     assert seen["partial"], seen  # the moments were not all before or after the work
+
+
+@pytest.mark.slow
+def test_sigint_while_the_kernel_runs_at_n6_keeps_the_finished_starts(tmp_path):
+    """Issue 28, item 9: at n = 6 the compiled kernel runs for seconds on one start, and Python hears a
+    signal only between calls; the kernel now hands back control every ``kernel.PAUSE_STATES`` states,
+    so the finished starts are written, marked INCOMPLETE, before the hard deadline."""
+    p = subprocess.Popen([sys.executable, "-m", "verify.cli", "check", "--n", "6", "--jobs", "1", "--no-proofs",
+                          "--out", "r"], cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    seen = b""
+    deadline = time.monotonic() + 300
+    # past the first 50,000 states of the pure-Python loop (sweep.PYTHON_BUDGET): the kernel is running
+    while not re.search(rb"(\d{6,}) states", seen.replace(b",", b"")) and time.monotonic() < deadline:
+        chunk = p.stderr.read1(4096)
+        if not chunk:
+            break
+        seen += chunk
+    assert p.poll() is None, seen[-500:]
+    t0 = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    _, rest = p.communicate(timeout=60)
+    took = time.monotonic() - t0
+    err = (seen + rest).decode()
+    assert p.returncode == 130 and "Traceback" not in err, err[-2000:]
+    assert err.rstrip().endswith("verify check: interrupted")
+    report = json.loads((tmp_path / "r" / "report.json").read_text())
+    assert report["complete"] is False and report["starts"], took
+    assert "INCOMPLETE" in (tmp_path / "r" / "report.md").read_text()
