@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Mapping
 
-from model.algorithms import circle, line, repaired
+from model.algorithms import circle, line, repaired, repaired_real
 from model.algorithms.frame import (
     CircleView, Decision, SegmentView, circle_to_world, circle_view, segment_to_world, segment_view,
 )
@@ -27,8 +27,11 @@ ALGORITHMS: Mapping[str, tuple[str | None, str]] = MappingProxyType({
     "bug-longer-arc": ("longer_arc", "planted bug: a robot checks the shorter arc for a free path, then travels the longer one"),
     "bug-orientation-tie": ("orientation_tie", "planted bug: the extremal robot and ties between candidates are chosen by the clockwise view of the robot's own frame instead of the view, so the two orientations can disagree"),
     "repaired": (None, "a repaired MinSumUniformCircleFormation (model/algorithms/repaired.py, docs/repaired-algorithm.md); 1dMinSumL on the segment"),
+    "repaired-real": (None, "the repaired algorithm restated on real positions, grid-independent (model/algorithms/repaired_real.py, docs/repaired-algorithm.md); 1dMinSumL on the segment"),
 })
 REPAIRED = "repaired"  # not the paper's text, so it takes none of the options that read that text
+REPAIRED_REAL = "repaired-real"
+_OPTIONLESS = {REPAIRED: repaired.decide, REPAIRED_REAL: repaired_real.decide}
 # Whose decision on (k*C, k*m ticks) is k times the decision on (C, m): only these are functions of the real
 # configuration, so only their grid runs are runs on the real circle (tests/test_grid_independence.py
 # checks both the members and the one that is not).  A decision table belongs to the grid it was made on.
@@ -58,8 +61,8 @@ class Algorithm:
     def decide_circle(self, v: CircleView) -> Decision | None:
         if self.table is not None:
             return self.table.decide(v)
-        if self.name == REPAIRED:
-            return repaired.decide(v)
+        if self.name in _OPTIONLESS:
+            return _OPTIONLESS[self.name](v)
         return circle.decide(v, self.options, self.variant)
 
     def decide_segment(self, v: SegmentView) -> Decision | None:
@@ -85,9 +88,9 @@ def get_algorithm(name: str, options: Mapping[str, str] | None = None) -> Algori
         if resolve_options(options) != resolve_options():
             raise InputError("a decision table has no interpretation options (--option applies to the paper's algorithms)")
         return Algorithm(name, (), load_table(name[len(TABLE_PREFIX):]))
-    if name == REPAIRED:
+    if name in _OPTIONLESS:
         if resolve_options(options) != resolve_options():
-            raise InputError("the repaired algorithm has no interpretation options (--option applies to the paper's algorithms)")
+            raise InputError(f"the {name} algorithm has no interpretation options (--option applies to the paper's algorithms)")
         return Algorithm(name)
     if name not in ALGORITHMS:
         raise InputError(f"unknown algorithm '{name}' (known: {', '.join(ALGORITHMS)}, or {TABLE_PREFIX}FILE)")

@@ -1,0 +1,92 @@
+"""``repaired-real``: the repaired rule on real positions (docs/repaired-algorithm.md, "On real positions").
+
+What is asserted: its decisions do not depend on the grid (the scaling test of issue 25, computed
+here, not pinned), its targets are exact points (a half tick stays a half tick, and the explorer
+reports it), the exact pieces it is built from, and the ladder of n = 3 solved on every rung.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import pytest
+
+from model.algorithms import repaired_real as R
+from model.algorithms.frame import CircleView
+from model.algorithms.grid_independence import compare_grids
+from model.algorithms.registry import get_algorithm
+from model.algorithms.repaired_boxes import symmetric_box_moves_polygon
+from model.algorithms.repaired_geometry import cost, cost_end_of_full_rate, d_star, optimal_set
+from model.geometry import all_rings
+from scheduler_explorer.explorer import ExploreSettings
+from scheduler_explorer.sweep import run_sweep
+from verify.check import solved
+
+ALG = get_algorithm("repaired-real")
+
+
+def _turns(ticks, xs):
+    return tuple(Fraction(x, ticks) for x in xs)
+
+
+@pytest.mark.parametrize("k", [2, 3])
+def test_decisions_of_n3_scale_with_the_grid(k):
+    assert compare_grids(ALG, 3, 12, k).disagreements == ()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("n, ticks", [(4, 16), (5, 20)])
+def test_decisions_of_n4_and_n5_scale_with_the_grid(n, ticks):
+    assert compare_grids(ALG, n, ticks, 2).disagreements == ()
+
+
+def test_the_issues_n3_example_is_one_decision_on_both_grids():
+    # repaired: on 12 ticks robot 0 of 0,1,6 moves to 10, on 24 ticks (0,2,12) robot 0 stays and robot 1 moves
+    for ticks, xs in ((12, (0, 1, 6)), (24, (0, 2, 12)), (36, (0, 3, 18))):
+        p = R.plan(_turns(ticks, xs))
+        assert [(mv.robot, mv.target) for mv in p.moves] == [(1, Fraction(1, 6))]
+
+
+def test_a_half_tick_target_stays_exact_and_is_reported_off_the_grid():
+    d = ALG.decide_circle(CircleView(16, (0, 3, 4, 15)))  # robot 0 of 0,1,4,5 seen from robot 1
+    assert d is not None and d.target == Fraction(-1, 2) % 16 and isinstance(d.target, Fraction)
+    s = run_sweep(4, 16, ExploreSettings(ALG), starts=[(0, 1, 4, 5)], with_traces=False).starts[0]
+    assert s.off_grid is not None and "off-grid" in s.off_grid
+    s = run_sweep(4, 32, ExploreSettings(ALG), starts=[(0, 2, 8, 10)], with_traces=False).starts[0]
+    assert s.off_grid is None and solved(s)
+
+
+@pytest.mark.parametrize("xs", [(0, 1, 4, 12), (0, 1, 3, 11), (0, 2, 5, 13), (0, 1, 6, 7)])
+def test_the_optimal_set_is_exact_points_and_flat_intervals(xs):
+    # checked against the cost itself on a sample eight times finer than the grid of the positions
+    pos = _turns(16, xs)
+    best = d_star(pos)
+    pts, ivs = optimal_set(pos, best)
+    for k in range(32):
+        q = Fraction(k, 128)
+        inside = q in pts or any(lo < q < hi or lo < q + Fraction(1, 4) < hi for lo, hi in ivs)
+        assert inside == (cost(pos, q) == best)
+
+
+def test_the_trail_ends_where_the_robot_would_meet_another():
+    # 1,4,8,12 @ 16 and the polygon {0,4,8,12}: moving robot 0 clockwise raises its distance to 0 at the
+    # full rate (every other assignment costs far more) until it would meet the robot at 4
+    pos = _turns(16, (1, 4, 8, 12))
+    assert cost_end_of_full_rate(pos, {0: 1}, Fraction(0), Fraction(1, 16)) == Fraction(3, 16)
+    # moving it back towards 0 lowers the cost at once: no trail
+    assert cost_end_of_full_rate(pos, {0: -1}, Fraction(0), Fraction(1, 16)) == 0
+
+
+def test_a_mirror_pair_moving_out_of_step_keeps_no_symmetry_that_moves_the_polygon():
+    pos = _turns(16, (0, 1, 3, 4))
+    moves = (R.RMove(0, Fraction(12, 16), -1, Fraction(4, 16)), R.RMove(3, Fraction(8, 16), 1, Fraction(4, 16)))
+    assert not symmetric_box_moves_polygon(pos, moves, Fraction(0))
+    # aimed at a polygon the mirror does not fix, the step-in-step points (k, k) move it
+    assert symmetric_box_moves_polygon(pos, moves, Fraction(1, 16))
+
+
+@pytest.mark.parametrize("k", [1, 2, 3])
+def test_every_start_of_n3_is_solved_on_every_rung(k):
+    starts = [tuple(k * x for x in r.positions) for r in all_rings(3, 12)]
+    sweep = run_sweep(3, 12 * k, ExploreSettings(ALG), starts=starts, with_traces=False)
+    assert len(sweep.starts) == 12 and all(solved(s) for s in sweep.starts)
