@@ -15,14 +15,19 @@ from fractions import Fraction
 
 from model.algorithms.registry import get_algorithm
 from model.classes import SUBCLASSES, classify
+from model.errors import InputError
 from model.geometry import Segment, all_rings
+from model.scope import Scope, off_grid_line, scope_of, verdict_text
 from model.verdicts import Solvability, Verdict
 from proofs import enumeration
 from proofs.registry import BY_ID, Z3_IDS
-from proofs.verdict import EXPLORATION, SYNTHESIS, Z3, ClaimResult
+from proofs.verdict import ENUMERATION, EXPLORATION, SYNTHESIS, Z3, ClaimResult
 from scheduler_explorer.explorer import ExploreSettings
+from scheduler_explorer.ladder import Ladder, check_ladder, run_ladder
 from scheduler_explorer.parallel import end_pool, ignore_sigint
 from scheduler_explorer.sweep import SweepResult, run_sweep
+from verify.common import trace_filename
+from verify.counts import Count, circle_start_count, segment_start_count, z3_case_count
 from verify.ledger import CLAIMS, WITH_SOLVABILITY, LedgerRow
 
 MAX_EXAMPLES = 20
@@ -51,97 +56,6 @@ MAX_STARTS = 1_000_000
 # (n-1)!/2, each built before the solver's timeout applies: 2,544 cases at n = 8 take 43 s to build,
 # n = 9 (about 20,000) ten times as long, with the memory to match.
 MAX_Z3_CASES = 10_000
-
-
-def _log10_comb(a: int, b: int) -> float:
-    if not 0 <= b <= a:
-        return float("-inf")
-    return (math.lgamma(a + 1) - math.lgamma(b + 1) - math.lgamma(a - b + 1)) / math.log(10)
-
-
-@dataclass(frozen=True)
-class Count:
-    """A count that may be too large to compute exactly: ``exact`` is None when only ``log10`` is known."""
-
-    exact: int | None
-    log10: float
-
-    @classmethod
-    def of(cls, value: int) -> "Count":
-        return cls(value, math.log10(value) if value > 0 else float("-inf"))
-
-    def __gt__(self, limit: int) -> bool:
-        return self.exact > limit if self.exact is not None else self.log10 > math.log10(limit)
-
-    def times(self, k: int) -> "Count":
-        return Count(None if self.exact is None else self.exact * k, self.log10 + math.log10(k))
-
-    def text(self, unit: str = "") -> str:
-        """For people: 406, 21,287, or about 1.0e29 when the digits would be too many to read."""
-        if self.exact is not None and self.exact < 10 ** 15:
-            return f"{self.exact:,}{unit}"
-        exp = math.floor(self.log10)
-        mantissa = round(10 ** (self.log10 - exp), 1)
-        if mantissa >= 10:
-            mantissa, exp = mantissa / 10, exp + 1
-        return f"about {mantissa:.1f}e{exp}{unit}"
-
-
-# Beyond about 10^30 the exact counts are not worth the big-integer work (comb(10^9, 5 * 10^8) alone
-# would hold the interpreter, and Ctrl-C with it, for minutes); the logarithm says enough.
-_EXACT_UP_TO_LOG10 = 30
-_EXACT_TICKS = 10 ** 12  # Burnside's sum runs over the divisors of gcd(m, n), found by trial division
-
-
-def _divisors(k: int) -> list[int]:
-    small = [d for d in range(1, math.isqrt(k) + 1) if k % d == 0]
-    return sorted(set(small + [k // d for d in small]))
-
-
-def circle_start_count(n: int, m: int) -> Count:
-    """How many starts ``all_rings(n, m)`` has: n of m ticks up to rotation and reflection (Burnside)."""
-    approx = _log10_comb(m, n) - math.log10(2 * m)
-    if approx > _EXACT_UP_TO_LOG10 or m > _EXACT_TICKS:
-        return Count(None, max(approx, 0.0))
-    rotations = sum(_phi(d) * math.comb(m // d, n // d) for d in _divisors(math.gcd(m, n)))
-    if m % 2:  # every axis passes through one tick
-        reflections = m * math.comb((m - 1) // 2, n // 2)
-    else:  # m/2 axes through two ticks, m/2 through none
-        h = m // 2
-        through_two = (math.comb(h - 1, n // 2) + math.comb(h - 1, n // 2 - 1)) if n % 2 == 0 else 2 * math.comb(h - 1, (n - 1) // 2)
-        through_none = math.comb(h, n // 2) if n % 2 == 0 else 0
-        reflections = h * (through_two + through_none)
-    return Count.of((rotations + reflections) // (2 * m))
-
-
-def segment_start_count(n: int, length: int) -> Count:
-    """How many starts ``all_segments(n, length)`` has: n of the length+1 points up to the mirror."""
-    approx = _log10_comb(length + 1, n) - math.log10(2)
-    if approx > _EXACT_UP_TO_LOG10:
-        return Count(None, approx)
-    # length is even (a multiple of 2n): a mirror-image start is a choice of pairs, with or without the middle.
-    symmetric = math.comb(length // 2, n // 2)
-    return Count.of((math.comb(length + 1, n) + symmetric) // 2)
-
-
-def _phi(d: int) -> int:
-    out, k, p = d, d, 2
-    while p * p <= k:
-        if k % p == 0:
-            while k % p == 0:
-                k //= p
-            out -= out // p
-        p += 1
-    if k > 1:
-        out -= out // k
-    return out
-
-
-def z3_case_count(n: int) -> Count:
-    """About how many cases the largest Z3 queries have: (n-1)!/2 bijections up to mirror."""
-    if n <= 12:
-        return Count.of(max(1, math.factorial(n - 1) // 2))
-    return Count(None, math.lgamma(n) / math.log(10) - math.log10(2))
 
 
 @dataclass(frozen=True)
@@ -219,6 +133,24 @@ class CheckResult:
     segment_skipped: str | None = None  # why the segment was not explored, when it was left out on purpose
     classified_all: bool = False  # False when an interrupt stopped the classification: the enumeration saw part
     solvability: object | None = None  # ``synthesis.plan.Decision`` of ``--solvability``, else None
+    rungs: int = 1  # K of ``--ladder``: the circle's starts also explored scaled by k on k·ticks, k = 2..K
+    ladder: Ladder | None = None  # with rungs > 1: every circle start on every rung (``scheduler_explorer.ladder``)
+    # Hook for the continuous simulator (scheduler_explorer.simulator): whether it re-executed a refuting trace in
+    # continuous semantics and found the violation (True) or not (False), by ``verify.common.trace_filename``; a
+    # trace absent here was not re-checked, and the report does not say it was (``model.scope.Scope.rechecked_real``).
+    rechecked_real: dict = field(default_factory=dict)
+
+    def real_scope(self, rechecked: bool | None = None) -> Scope:
+        """What the explored verdicts cover on the real circle (``model.scope``)."""
+        s = self.settings
+        return scope_of(s.algorithm, self.ticks, self.rungs, s.delta, s.rigid, rechecked)
+
+    @property
+    def decided_circle(self) -> SweepResult | None:
+        """The circle's sweep as the ledger decides it: with a ladder, each start's combined verdicts."""
+        if self.ladder is None or self.circle is None:
+            return self.circle
+        return self.ladder.combined_sweep(self.circle)
 
     @property
     def circle_total(self) -> Count:
@@ -228,12 +160,27 @@ class CheckResult:
     def segment_total(self) -> Count:
         return segment_start_count(self.n, self.segment_length)
 
-    def class_table(self) -> dict[str, dict[str, int]]:
-        out: dict[str, dict[str, int]] = {}
+    def class_table(self) -> dict[str, dict]:
+        """Per class: starts, how many have an invariant optimal polygon (the paper's premise, not
+        solvability), and, only when synthesis decided it (``--solvability``), ``solvability``: per grid
+        the number of starts SOLVABLE / UNSOLVABLE / UNKNOWN."""
+        out: dict[str, dict] = {}
         for c in self.classifications.values():
-            row = out.setdefault(c.subclass, {"starts": 0, "solvable": 0})
+            row = out.setdefault(c.subclass, {"starts": 0, "invariant_optimal_polygon": 0})
             row["starts"] += 1
-            row["solvable"] += int(c.solvable)
+            row["invariant_optimal_polygon"] += int(c.has_invariant_optimal_polygon)
+        if self.solvability is not None:
+            for v in self.solvability.starts:
+                row = out[self.classifications[v.start].subclass]
+                grids = row.setdefault("solvability", [])
+                for k, verdict in ((1, v.verdict), (2, v.finer)):
+                    if verdict is None:
+                        continue
+                    cell = next((g for g in grids if g["ticks"] == k * self.ticks), None)
+                    if cell is None:
+                        cell = {"ticks": k * self.ticks, **{s.value: 0 for s in Solvability}}
+                        grids.append(cell)
+                    cell[verdict.value] += 1
         return {k: out[k] for k in SUBCLASSES if k in out}
 
 
@@ -267,17 +214,25 @@ def _z3_tasks() -> list[str]:
 
 
 TABLE_NO_SEGMENT = "not explored: a decision table (table:FILE) is an algorithm for the circle"
+# --solvability decides on m and 2m ticks already, for every algorithm at once; the ladder refines one algorithm's runs.
+LADDER_NO_SOLVABILITY = ("--ladder refines the executions of one algorithm, --solvability decides what any algorithm "
+                         "can do (on m and 2m ticks): run them separately")
 
 
 def run_check(n: int, ticks: int, segment_length: int, settings: ExploreSettings, *, jobs: int = 1,
               proofs: bool = True, timeout: float = 60.0, progress=None, mapper_factory=None,
-              solvability: float | None = None, synthesis_progress=None) -> CheckResult:
+              solvability: float | None = None, synthesis_progress=None, ladder: int = 1) -> CheckResult:
     """``solvability``: also decide every start's solvability (``verify synthesize``) with this many seconds
-    per problem; ``synthesis_progress(text)`` hears what it decides."""
+    per problem; ``synthesis_progress(text)`` hears what it decides.  ``ladder``: K, the circle's starts also
+    explored scaled by k on k·ticks for k = 2..K (``scheduler_explorer.ladder``), each rung a sweep with its
+    progress labelled ``circle@TICKS``; the ledger decides each start by its combined verdict."""
     table = settings.algorithm.table
     if table is not None:
         table.check_grid(n, ticks)
-    res = CheckResult(n, ticks, segment_length, settings)
+    check_ladder(ladder, settings)
+    if ladder > 1 and solvability is not None:
+        raise InputError(LADDER_NO_SOLVABILITY)
+    res = CheckResult(n, ticks, segment_length, settings, rungs=ladder)
     t0 = time.perf_counter()
     # The solver runs in worker processes while this one explores: two by
     # default, since the exploration itself is mostly the faster part.
@@ -302,7 +257,14 @@ def run_check(n: int, ticks: int, segment_length: int, settings: ExploreSettings
         t1 = time.perf_counter()
         res.circle = sweep("circle", ticks, "circle")
         res.seconds["explore_circle"] = time.perf_counter() - t1
-        if res.circle.interrupted:
+        if ladder > 1 and not res.circle.interrupted:
+            t1 = time.perf_counter()
+            cb = None if progress is None else (lambda m, *rest: progress(f"circle@{m}", *rest))
+            res.ladder = run_ladder(n, ticks, replace(settings, domain="circle"), ladder, first=res.circle,
+                                    first_seconds=res.seconds["explore_circle"], mapper_factory=mapper_factory, progress=cb)
+            res.seconds["explore_ladder"] = time.perf_counter() - t1
+            res.interrupted = res.ladder.interrupted
+        if res.circle.interrupted or res.interrupted:
             res.interrupted = True
         elif table is not None:
             res.segment_skipped = TABLE_NO_SEGMENT
@@ -372,7 +334,8 @@ def _scope(res: CheckResult, domain: str) -> str:
     sched = f"{s.scheduler}{' rigid' if s.rigid else f' non-rigid delta={s.delta}'}"
     if domain == "segment":
         return f"n={res.n}, segment [0,{res.segment_length}], {sched}"
-    return f"n={res.n}, {res.ticks} ticks, {sched}"
+    ladder = "" if res.rungs == 1 else f" and the ladder of {', '.join(str(k * res.ticks) for k in range(2, res.rungs + 1))}"
+    return f"n={res.n}, {res.ticks} ticks{ladder}, {sched}"
 
 
 def decide_claims(res: CheckResult, proofs: bool) -> list[LedgerRow]:
@@ -391,10 +354,12 @@ def decide_claims(res: CheckResult, proofs: bool) -> list[LedgerRow]:
             methods.append(enumeration.decide_segment(spec, segs, res.segment_length, res.n, max_examples=MAX_EXAMPLES,
                                                       interrupted=res.interrupted and not seg_done,
                                                       total=res.segment_total.exact))
+        real = None
         if spec.classes:
             m, tr = _explored(res, spec)
             methods.append(m)
             traces = tr
+            real = _real_circle(res, spec, m, tr)
         if spec.synthesis:
             methods.append(_synthesised(res, spec))
         for part in spec.parts:
@@ -402,8 +367,19 @@ def decide_claims(res: CheckResult, proofs: bool) -> list[LedgerRow]:
             methods.append(replace(sub, reason=f"{part}: {sub.reason}" if sub.reason else part))
         if spec.z3 is not None and proofs:
             methods.append(_z3_method(res, spec, z3_by_id))
-        out.append(LedgerRow(spec, tuple(methods), tuple(traces)))
+        out.append(LedgerRow(spec, tuple(methods), tuple(traces), real))
     return out
+
+
+def _real_circle(res: CheckResult, spec, m: ClaimResult, traces) -> str | None:
+    """What the exploration's verdict covers on the real circle (``model.scope``); None on the segment."""
+    if spec.classes == ("segment",):
+        return None
+    if m.verdict is Verdict.REFUTED and traces:
+        tr = traces[0][2]  # the coarsest rung's shortest witness (``_explored``'s order)
+        return verdict_text(m.verdict, res.real_scope(res.rechecked_real.get(trace_filename(tr))),
+                            witness_ticks=tr["ticks"])
+    return verdict_text(m.verdict, res.real_scope(), reasons=[r for r in m.reason.split("; ") if r] if m.reason else ())
 
 
 def _synthesised(res: CheckResult, spec) -> ClaimResult:
@@ -442,15 +418,17 @@ def _stopped_early(sweep: SweepResult, total: int | None) -> bool:
 
 
 def _enumerate(res: CheckResult, spec) -> ClaimResult:
-    # The enumeration needs the classifications alone: once they are all made, an interrupt later on
-    # leaves it complete.
+    # After Ctrl-C the finished work must be written within the interrupt's grace (``cli.GRACE_SECONDS``),
+    # and the enumeration alone takes longer than that at n = 6: it is left undecided, not run.
+    if res.interrupted:
+        return _method(res, spec, ENUMERATION, Verdict.UNKNOWN, _scope(res, "circle"), "interrupted before it ran")
     return enumeration.decide_circle(spec, res.classifications, res.ticks, res.n, interrupted=not res.classified_all,
                                      max_examples=MAX_EXAMPLES, total=res.circle_total.exact)
 
 
 def _explored(res: CheckResult, spec) -> tuple[ClaimResult, list]:
     domain = "segment" if spec.classes == ("segment",) else "circle"
-    sweep = res.segment if domain == "segment" else res.circle
+    sweep = res.segment if domain == "segment" else res.decided_circle
     if sweep is None:
         if domain == "segment" and res.segment_skipped:
             return _method(res, spec, EXPLORATION, Verdict.UNKNOWN, _scope(res, domain), res.segment_skipped), []
@@ -462,7 +440,7 @@ def _explored(res: CheckResult, spec) -> tuple[ClaimResult, list]:
             starts.append(s)
         elif res.classifications[s.positions].subclass in spec.classes:
             starts.append(s)
-    bad, unknown, traces = [], 0, []
+    bad, unknown, off_grid, traces = [], 0, 0, []
     for s in starts:
         # A sweep's per-property verdicts are the explorer's words, which are the Verdict values.
         vs = [Verdict(s.verdict(p)) for p in spec.properties]
@@ -471,11 +449,13 @@ def _explored(res: CheckResult, spec) -> tuple[ClaimResult, list]:
             for prop, tr in s.traces:
                 if prop in spec.properties:
                     traces.append((s.positions, prop, tr))
+        elif Verdict.UNKNOWN in vs and s.off_grid:
+            off_grid += 1
         elif Verdict.UNKNOWN in vs:
             unknown += 1
     total = (res.circle_total if domain == "circle" else res.segment_total).exact
     incomplete = _stopped_early(sweep, total)
-    verdict = Verdict.REFUTED if bad else (Verdict.UNKNOWN if unknown or incomplete else Verdict.HOLDS)
+    verdict = Verdict.REFUTED if bad else (Verdict.UNKNOWN if unknown or off_grid or incomplete else Verdict.HOLDS)
     note = ""
     # No start of the classes in a sweep that stopped early says nothing about the classes at this n.
     vacuous = None if incomplete and not starts else not starts
@@ -485,9 +465,14 @@ def _explored(res: CheckResult, spec) -> tuple[ClaimResult, list]:
         note = "vacuous: no start of these classes at this n and tick count"
     if unknown:
         note = (note + "; " if note else "") + f"{unknown} start(s) hit the state bound"
+    if off_grid:
+        note = (note + "; " if note else "") + off_grid_line(off_grid)
+    if domain == "circle" and res.ladder is not None and res.ladder.interrupted:
+        note = (note + "; " if note else "") + "interrupted: not every start was explored on every rung"
     scope = (f"{_scope(res, domain)}, every execution of {len(starts)} start(s) in {'/'.join(spec.classes)}, "
              f"properties {', '.join(spec.properties)}, algorithm {res.settings.algorithm.name}")
-    traces.sort(key=lambda t: (len(t[2]["steps"]), t[0], t[1]))
+    # the coarsest grid's witnesses first (a ladder's finer rungs come after), then the shortest
+    traces.sort(key=lambda t: (t[2]["ticks"], len(t[2]["steps"]), t[0], t[1]))
     return _method(res, spec, EXPLORATION, verdict, scope, note, len(bad), bad[:MAX_EXAMPLES], vacuous), traces
 
 
@@ -549,15 +534,16 @@ class Comparison:
         return [set() if r.circle is None else {s.positions for s in r.circle.starts if solved(s)} for r in self.results]
 
     def solved_table(self) -> dict[str, dict[str, int]]:
-        """Per class: starts, solvable (an invariant optimal polygon), on ticks (one with tick vertices), and
+        """Per class: starts, invariant_optimal_polygon (the paper's premise), on ticks (one with tick vertices), and
         how many starts each algorithm solves."""
         first = self.results[0]
         sets = self.solved_sets()
         out: dict[str, dict[str, int]] = {}
         for pos, c in first.classifications.items():
-            row = out.setdefault(c.subclass, {"starts": 0, "solvable": 0, "on_ticks": 0, **{n: 0 for n in self.names}})
+            row = out.setdefault(c.subclass, {"starts": 0, "invariant_optimal_polygon": 0, "on_ticks": 0,
+                                              **{n: 0 for n in self.names}})
             row["starts"] += 1
-            row["solvable"] += int(c.solvable)
+            row["invariant_optimal_polygon"] += int(c.has_invariant_optimal_polygon)
             row["on_ticks"] += int(invariant_on_ticks(c))
             for name, got in zip(self.names, sets):
                 row[name] += int(pos in got)

@@ -14,8 +14,10 @@ from scheduler_explorer.explorer import DEFAULT_MAX_STATES
 from scheduler_explorer.settings import choose_loop
 from scheduler_explorer.sweep import KernelNote
 from verify.args import algorithm_names, positive_int, positive_seconds, robot_count
+from scheduler_explorer.ladder import check_ladder
 from verify.check import (
-    MAX_STARTS, Count, Z3Progress, default_segment_length, default_ticks, estimate_work, run_check, run_compare,
+    LADDER_NO_SOLVABILITY, MAX_STARTS, Count, Z3Progress, default_segment_length, default_ticks, estimate_work, run_check,
+    run_compare,
 )
 from verify.cli import interrupted
 from verify.common import (
@@ -57,6 +59,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
                         "... solvable:I6, and thm-main's impossibility half; tables and certificates in OUT/synthesis/")
     p.add_argument("--synthesis-timeout", type=positive_seconds, default=120.0, metavar="S",
                    help="with --solvability: seconds per synthesis problem (default 120)")
+    p.add_argument("--ladder", type=positive_int, default=1, metavar="K",
+                   help="also explore every circle start scaled by k onto k*M ticks, k = 2..K (the refinement ladder, "
+                        "docs/real-circle.md): verdicts per rung in report.json, stability in the ledger; default 1, none")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
     p.add_argument("--force", action="store_true",
                    help=f"run even when the estimate says the check is too big (more than {MAX_STARTS:,} starts, "
@@ -260,7 +265,8 @@ def _run_compare(args, out, err, n: int, ticks: int, seg: int, names: list[str])
     for flag, given in (("--expect", args.expect), ("--junit", args.junit)):
         if given is not None:
             raise InputError(f"{flag} takes the ledger of one algorithm, not of {len(names)} side by side")
-    settings = [settings_from_args(argparse.Namespace(**{**vars(args), "algorithm": name}), "circle") for name in names]
+    settings = [settings_from_args(argparse.Namespace(**{**vars(args), "algorithm": name}), "circle", ticks=ticks)
+                for name in names]
     check_output_dir(args.out, "--out")
     if not args.force:
         refuse_if_too_big(n, ticks, seg, args.max_states, not args.no_proofs)
@@ -290,6 +296,8 @@ def _run_compare(args, out, err, n: int, ticks: int, seg: int, names: list[str])
 
 
 def run(args, out, err) -> int:
+    if args.scheduler_address is not None and args.backend != "dask":
+        raise InputError("--scheduler-address names a Dask scheduler: it is used only with --backend dask")
     n = args.n
     ticks = args.ticks or default_ticks(n)
     if ticks % n:
@@ -301,9 +309,14 @@ def run(args, out, err) -> int:
     if len(names) > 1:
         if args.solvability:  # it does not depend on the algorithm: one run says it for all of them
             raise InputError("--solvability decides what any algorithm can do: run it without a list of algorithms")
+        if args.ladder > 1:
+            raise InputError("--ladder takes one algorithm, not a list")
         return _run_compare(args, out, err, n, ticks, seg, names)
     expect = load_expect(args.expect) if args.expect else None
-    settings = settings_from_args(args, "circle")
+    settings = settings_from_args(args, "circle", ticks=ticks)
+    check_ladder(args.ladder, settings)
+    if args.ladder > 1 and args.solvability:
+        raise InputError(LADDER_NO_SOLVABILITY)
     check_output_dir(args.out, "--out")
     if args.junit is not None:  # an empty name is refused, not ignored
         check_output_file(args.junit, "--junit")
@@ -311,12 +324,13 @@ def run(args, out, err) -> int:
         refuse_if_too_big(n, ticks, seg, args.max_states, not args.no_proofs)
     progress = Progress(err, not args.quiet)
     mappers = _mapper_factory(args)
-    if mappers is not None and choose_loop(settings, n, ticks) == "numba":
+    if mappers is not None and choose_loop(settings, n, args.ladder * ticks) == "numba":
         progress.warm_kernel("circle")  # here, once: else every worker compiles it, unannounced
     note = None if args.quiet else (lambda text: print(f"synthesis: {text}", file=err, flush=True))
     res = run_check(n, ticks, seg, settings, jobs=args.jobs, proofs=not args.no_proofs, timeout=args.timeout,
                     progress=progress, mapper_factory=mappers,
-                    solvability=args.synthesis_timeout if args.solvability else None, synthesis_progress=note)
+                    solvability=args.synthesis_timeout if args.solvability else None, synthesis_progress=note,
+                    ladder=args.ladder)
     progress.end()
     resolved = (["check", "--n", str(n), "--ticks", str(ticks), "--segment-length", str(seg), "--scheduler", settings.scheduler,
                  "--delta", str(settings.delta), "--algorithm", settings.algorithm.name]
@@ -326,6 +340,8 @@ def run(args, out, err) -> int:
                 + ["--max-states", str(args.max_states), "--out", args.out])
     if args.solvability:
         resolved += ["--solvability", "--synthesis-timeout", str(args.synthesis_timeout)]
+    if args.ladder > 1:
+        resolved += ["--ladder", str(args.ladder)]
     try:
         if res.solvability is not None:
             write_decision(res.solvability, os.path.join(args.out, "synthesis"))

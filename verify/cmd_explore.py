@@ -6,10 +6,13 @@ import argparse
 import os
 
 from model.geometry import Segment
+from model.scope import scope_of, verdict_text
+from model.verdicts import Verdict
 from scheduler_explorer.explorer import DEFAULT_MAX_STATES, explore_start
-from scheduler_explorer.properties import PROPERTIES
+from scheduler_explorer.ladder import check_ladder, combined_verdict, explore_ladder, is_stable
+from scheduler_explorer.properties import PROPERTIES, PROPERTY_NAMES
 from scheduler_explorer.settings import choose_loop
-from verify.args import add_start_arguments, positive_int, start_from_args
+from verify.args import add_start_arguments, positive_int, property_list, start_from_args
 from verify.cmd_view import write_page
 from verify.common import (
     add_semantics_arguments, cannot_write, check_output_dir, check_output_file, settings_from_args, trace_filename,
@@ -25,7 +28,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
         "explore", help="explore every adversarial execution from one start and check the properties",
         description="Breadth-first exploration of all executions of the algorithm from one start under an "
                     "adversarial scheduler; a violated property gets a shortest counterexample trace.",
-        epilog="example: verify explore --ticks 16 0,1,3,5 --out traces/")
+        epilog="exit codes: 0 every property asked (--properties; default all) HOLDS, 1 some is REFUTED or "
+               "UNKNOWN (the state bound, an off-grid move), 2 bad input, 130 interrupted.  "
+               "example: verify explore --ticks 16 0,1,3,5 --out traces/")
     add_start_arguments(p)
     add_semantics_arguments(p)
     p.add_argument("--no-reduction", action="store_true", help="store every concrete state (no symmetry reduction)")
@@ -34,37 +39,72 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--graph", metavar="FILE.graphml", help="write the state graph as GraphML")
     p.add_argument("--itf", metavar="DIR", help="also write each counterexample as an ITF trace (Apalache's Informal "
                                                 "Trace Format, NAME.itf.json) into DIR")
+    p.add_argument("--ladder", type=positive_int, default=1, metavar="K",
+                   help="also explore the start scaled by k onto k*ticks, k = 2..K (the refinement ladder, "
+                        "docs/real-circle.md): a verdict per rung, whether it is stable, the combined verdict")
+    p.add_argument("--properties", type=property_list, default=PROPERTY_NAMES, metavar="P,P",
+                   help=f"only these properties: their verdicts, traces and exit code (default all: "
+                        f"{','.join(PROPERTY_NAMES)})")
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
     return p
+
+
+def _real_circle(settings, ticks: int, K: int, explorations, prop: str) -> str:
+    """What the combined verdict of ``prop`` covers on the real circle (``model.scope``)."""
+    vs = [Verdict(e.verdict(prop)) for e in explorations]
+    v = combined_verdict(vs, K)
+    witness = next((k * ticks for k, w in enumerate(vs, 1) if w is Verdict.REFUTED), None)
+    reasons = list(dict.fromkeys(r for e in explorations if (r := e.unknown_reason())))
+    return verdict_text(v, scope_of(settings.algorithm, ticks, K, settings.delta, settings.rigid),
+                        witness_ticks=witness, reasons=reasons)
 
 
 def run(args, out, err) -> int:
     start = start_from_args(args)
     domain = "segment" if isinstance(start, Segment) else "circle"
     ticks = start.length if domain == "segment" else start.ticks
-    settings = settings_from_args(args, domain, "none" if args.no_reduction else "fast")
+    settings = settings_from_args(args, domain, "none" if args.no_reduction else "fast", ticks=ticks)
+    asked = set(args.properties)
+    props = [p for p in PROPERTIES if p.name in asked]
     check_output_dir(args.out, "--out")
     if args.graph:
         check_output_file(args.graph, "--graph")
     if args.itf is not None:  # an empty name is refused, not ignored
         check_output_dir(args.itf, "--itf")
-    if choose_loop(settings, len(start.positions), ticks) == "numba":  # compiled (announced) or loaded now
+    K = args.ladder
+    check_ladder(K, settings)
+    if choose_loop(settings, len(start.positions), K * ticks) == "numba":  # compiled (announced) or loaded now
         from scheduler_explorer.loop_compiled import COMPILE_NOTICE, warm_up
 
         warm_up(lambda: print(COMPILE_NOTICE, file=err, flush=True))
-    e = explore_start(ticks, start.positions, settings)
+    def rung_done(m, ek, seconds):
+        if K > 1:
+            print(f"rung {m} ticks: {ek.n_states:,} states, {seconds:.1f} s", file=err, flush=True)
+
+    explorations = explore_ladder(ticks, start.positions, settings, K, progress=rung_done, explore=explore_start)
+    e = explorations[0]
     files, texts, itf_files = {}, {}, {}
     shown = []  # (property, trace, file name) for report.html, which sits beside the traces
-    for prop in e.violations:
-        tr = e.trace(prop)
-        path = os.path.join(args.out, trace_filename(tr))
-        write_json(path, tr)
-        files[prop] = path
-        shown.append((prop, tr, os.path.basename(path)))
-        if args.itf is not None:
-            itf_files[prop] = os.path.join(args.itf, itf_filename(tr))
-            write_json(itf_files[prop], itf_trace(tr, source=os.path.basename(path)))
-        texts[prop] = tr["violation"].get("text")  # in the trace's frame, not a reduced state's
+    rung_files: list[dict] = []
+    for k, ek in enumerate(explorations, 1):
+        rung_files.append({})
+        for prop in ek.violations:
+            if prop not in asked:
+                continue
+            tr = ek.trace(prop)
+            if tr is None:  # an off-grid move leaves the recorded violation UNKNOWN
+                continue
+            path = os.path.join(args.out, trace_filename(tr))
+            write_json(path, tr)
+            rung_files[-1][prop] = path
+            shown.append((prop, tr, os.path.basename(path)))
+            if k > 1:
+                continue
+            files[prop] = path
+            if args.itf is not None:
+                itf_files[prop] = os.path.join(args.itf, itf_filename(tr))
+                write_json(itf_files[prop], itf_trace(tr, source=os.path.basename(path)))
+            texts[prop] = tr["violation"].get("text")  # in the trace's frame, not a reduced state's
     if args.graph:
         import networkx as nx
 
@@ -74,6 +114,8 @@ def run(args, out, err) -> int:
         except OSError as ex:
             raise cannot_write(args.graph, ex) from None
     verdicts = e.verdicts()
+    real = {p.name: _real_circle(settings, ticks, K, explorations, p.name) for p in props} if domain == "circle" else {}
+    combined = {p.name: combined_verdict([Verdict(x.verdict(p.name)) for x in explorations], K) for p in props}
     result = {
         "domain": domain, "ticks": ticks, "n": len(start.positions), "positions": list(start.positions),
         "scheduler": settings.scheduler, "rigid": settings.rigid, "delta": settings.delta,
@@ -83,9 +125,20 @@ def run(args, out, err) -> int:
         "polygon": list(e.start_polygons[0]) if len(e.start_polygons) == 1 else [list(p) for p in e.start_polygons],
         "properties": {p.name: {"verdict": verdicts[p.name], "trace": files.get(p.name),
                                 "violation": texts.get(p.name),
-                                **({"itf": itf_files.get(p.name)} if args.itf is not None else {})}
-                       for p in PROPERTIES},
+                                **({"itf": itf_files.get(p.name)} if args.itf is not None else {}),
+                                **({"real_circle": real[p.name]} if p.name in real and K == 1 else {})}
+                       for p in props},
     }
+    if K > 1:
+        result["rungs"] = [{"ticks": k * ticks, "verdicts": {p: v for p, v in x.verdicts().items() if p in asked}, "states": x.n_states, "transitions": x.n_transitions,
+                            "complete": x.complete, "unknown_reason": x.unknown_reason(), "traces": fs}
+                           for k, (x, fs) in enumerate(zip(explorations, rung_files), 1)]
+        result["ladder"] = {p.name: {"verdicts": [x.verdict(p.name) for x in explorations], "combined": combined[p.name],
+                                     "stable": is_stable([Verdict(x.verdict(p.name)) for x in explorations], K),
+                                     "real_circle": real.get(p.name)}
+                            for p in props}
+    if args.graph:
+        result["graph"] = args.graph
     result["report"] = os.path.join(args.out, "report.html")
     write_page(result["report"], explore_html(result, shown))
     if args.json:
@@ -95,14 +148,40 @@ def run(args, out, err) -> int:
               f"{' rigid' if settings.rigid else f', non-rigid (delta={settings.delta})'}; algorithm {settings.algorithm.name}", file=out)
         print(f"states: {e.n_states}, transitions: {e.n_transitions}"
               + ("" if e.complete else f" (bound of {settings.max_states} states hit: verdicts are unknown)"), file=out)
-        width = max(len(p.name) for p in PROPERTIES)
-        for p in PROPERTIES:
+        width = max(len(p.name) for p in props)
+        for p in props:
             v = verdicts[p.name]
-            line = f"  {p.name:<{width}}  {v}"
+            line = f"  {p.name:<{width}}  {Verdict(v).word}"
             if p.name in files:
                 line += f"  {texts[p.name]}  [{files[p.name]}]"
                 if p.name in itf_files:
                     line += f" [{itf_files[p.name]}]"
             print(line, file=out)
+        if K > 1:
+            _print_ladder(result, explorations, out)
+        groups: dict[str, list[str]] = {}
+        for prop, text in real.items():
+            groups.setdefault(text, []).append(prop)
+        if groups:
+            print(f"real circle{' (the combined verdicts)' if K > 1 else ''}:", file=out)
+        for text, names in groups.items():
+            print(f"  {', '.join(names)}: {text}", file=out)
+        if args.graph:
+            print(f"graph: {args.graph} ({e.n_states} states, {e.n_transitions} transitions)", file=out)
         print(f"report: {result['report']}", file=out)
-    return 0 if all(v == "holds" for v in verdicts.values()) else 1
+    return 0 if all(v is Verdict.HOLDS for v in combined.values()) else 1
+
+
+def _print_ladder(result: dict, explorations, out) -> None:
+    """The ladder's table: per property the verdict on every rung, the combined one, and whether it is stable."""
+    width = max(len(p) for p in result["ladder"])
+    ticks = [r["ticks"] for r in result["rungs"]]
+    print(f"ladder: the start scaled by k onto k*{result['ticks']} ticks, k = 1..{len(ticks)}: "
+          + ", ".join(f"{t} ticks {x.n_states:,} states" + ("" if x.complete else " (bound hit)")
+                      for t, x in zip(ticks, explorations)), file=out)
+    print(f"  {'property':<{width}}  " + "".join(f"{str(t):<10}" for t in ticks) + "combined  stable", file=out)
+    for p, row in result["ladder"].items():
+        traces = [r["traces"][p] for r in result["rungs"][1:] if p in r["traces"]]
+        print(f"  {p:<{width}}  " + "".join(f"{Verdict(v).word:<10}" for v in row["verdicts"])
+              + f"{Verdict(row['combined']).word:<10}{'yes' if row['stable'] else 'no'}"
+              + (f"  [{traces[0]}]" if traces else ""), file=out)

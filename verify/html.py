@@ -20,16 +20,18 @@ from fractions import Fraction
 from html import escape
 from importlib import resources
 
-from model.classes import class_of
+from model.classes import classify
 from model.costs import optimal_polygons
 from model.errors import InputError
 from model.geometry import Ring, Segment
 from model.segment import targets as segment_targets
 from model.symmetry import reflections
 from model.verdicts import WORDS, Verdict
+from proofs.enumeration import reached
 from proofs.verdict import STARTS_AS_EXAMPLES, Z3
 from verify.common import trace_filename
 from verify.jsonout import exact
+from verify.real_circle import algorithm_kind, ladder_intro, ladder_lines, real_circle_lines
 from verify.report import header, narrate
 
 PAGE_FORMAT = "minsum-verify/html-data@1"
@@ -125,7 +127,9 @@ def trace_data(trace: dict) -> dict:
         # A collision leaves two robots on one tick: no configuration of the model, nothing to say about it.
         rings = [Ring(m, tuple(p)) if len(set(p)) == len(p) else None for p in states]
         out["axes"] = [_axes(r) if r else [] for r in rings]
-        out["classes"] = [class_of(r) if r else None for r in rings]
+        cls = [classify(r) if r else None for r in rings]
+        out["classes"] = [c.subclass if c else None for c in cls]  # I1' / I1'', as the reports list them
+        out["state_optimal_polygons"] = [[list(p) for p in c.optimal_polygons] if c else [] for c in cls]
     else:
         out["segment_targets"] = list(segment_targets(Segment(m, tuple(trace["initial"]))))
     return out
@@ -141,7 +145,7 @@ def configuration_view(title: str, domain: str, ticks: int, positions, *, polygo
         ring = Ring(ticks, tuple(positions))
         view["axes"] = _axes(ring)
         view["optimal_polygons"] = [list(p) for p in optimal_polygons(ring)]
-        view["class"] = class_of(ring)
+        view["class"] = classify(ring).subclass
         view["arrows"] = [{"from": x, "to": t, "direction": _shorter_way(x, t, ticks)} for x, t in assignment]
         view["arrows"] += [{"from": mv["from"], "to": mv["target"], "direction": mv["direction"]} for mv in movers]
     else:
@@ -209,6 +213,9 @@ def _method_flags(m) -> str:
     if not m.exact:
         flags.append('<span class="flag" title="checks less than the claim: its FAIL refutes, its ok does not count">'
                      'narrower</span>')
+    if not reached(m):  # as the text ledger marks it
+        flags.append('<span class="flag not-reached" title="an interrupt stopped the run before the method got to the '
+                     'claim">(not reached)</span>')
     return " ".join(flags)
 
 
@@ -223,6 +230,8 @@ def ledger_table(res) -> str:
                           for m in c.methods)
         scopes = "".join(f"<li><b>{_e(m.method)}</b>: {_e(m.scope)}"
                          f"{f' <i>({_e(m.reason)})</i>' if m.reason else ''}</li>" for m in c.methods)
+        if c.real_circle:
+            scopes += f'<li class="real-circle"><b>real circle</b>: {_e(c.real_circle)}</li>'
         cid = _e(c.spec.id)
         name = f'<a href="#claim-{cid}">{cid}</a>' if v is Verdict.REFUTED else cid
         rows.append(f'<tr data-claim="{cid}" data-verdict="{_e(v.word)}">'
@@ -249,10 +258,10 @@ def ledger_table(res) -> str:
 
 def class_table(res) -> str:
     t = res.class_table()
-    rows = [f"<tr><td>{_e(k)}</td><td class=num>{row['starts']}</td><td class=num>{row['solvable']}</td></tr>"
+    rows = [f"<tr><td>{_e(k)}</td><td class=num>{row['starts']}</td><td class=num>{row['invariant_optimal_polygon']}</td></tr>"
             for k, row in t.items()]
     total = (f"<tr class=total><td>all</td><td class=num>{sum(r['starts'] for r in t.values())}</td>"
-             f"<td class=num>{sum(r['solvable'] for r in t.values())}</td></tr>")
+             f"<td class=num>{sum(r['invariant_optimal_polygon'] for r in t.values())}</td></tr>")
     return "\n".join(['<table id="class-table"><thead><tr><th>class</th><th>starts</th><th title="starts with an optimal polygon invariant under their symmetries (the premise of the paper, not solvability)">sym.opt.</th></tr></thead>',
                       "<tbody>", *rows, total, "</tbody></table>"])
 
@@ -292,10 +301,16 @@ def report_html(res, report: dict) -> str:
     if res.interrupted:
         body.append('<p class="warning"><b>INCOMPLETE</b>: the run was interrupted; what finished is reported, the rest '
                     f"is {_e(Verdict.UNKNOWN.word)}.</p>")
-    body += ['<nav><a href="#ledger">claims ledger</a> · <a href="#classes">classes</a>'
+    body += ['<nav><a href="#ledger">claims ledger</a> · <a href="#real-circle">real circle</a>'
+             + (' · <a href="#ladder">ladder</a>' if res.ladder is not None else "") + ' · <a href="#classes">classes</a>'
              + (' · <a href="#refuted">refuted claims</a>' if refuted else "") + "</nav>",
              '<section id="ledger"><h2>Claims ledger</h2>', ledger_table(res), "</section>",
-             '<section id="classes"><h2>Classes</h2>', class_table(res), "</section>"]
+             f'<section id="real-circle"><h2>On the real circle</h2><p>What each explore row covers ({_e(algorithm_kind(res))}).</p>'
+             f'<pre>{_e(chr(10).join(real_circle_lines(res)[1:]))}</pre></section>']
+    if res.ladder is not None:
+        body.append(f'<section id="ladder"><h2>Refinement ladder</h2><p>{_e(ladder_intro(res))}</p>'
+                    f'<pre>{_e(chr(10).join(ladder_lines(res, limit=None)))}</pre></section>')
+    body += ['<section id="classes"><h2>Classes</h2>', class_table(res), "</section>"]
     if refuted:
         body.append('<section id="refuted"><h2>Refuted claims</h2>')
         body += [_claim_section(c, files, views) for c, files in refuted]
@@ -309,7 +324,7 @@ def explore_html(result: dict, traces: list[tuple[str, dict, str]]) -> str:
     where = f"{result['domain']} of {result['ticks']} ticks, robots at {result['positions']}"
     sched = result["scheduler"] + (" rigid" if result["rigid"] else f", non-rigid (delta={result['delta']})")
     opts = ", ".join(f"{k}={v}" for k, v in result["options"].items())
-    names = {prop: name for prop, _, name in traces}
+    names = {prop: name for prop, tr, name in traces if tr["ticks"] == result["ticks"]}  # the start's own grid
     rows = []
     for prop, info in result["properties"].items():
         v = Verdict(info["verdict"])

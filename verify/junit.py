@@ -88,7 +88,12 @@ def _methods_text(row) -> str:
     lines = [row.spec.statement]
     for m in row.methods:
         lines.append(f"{_label(row, m)}: {m.verdict.word} ({m.scope}{'; ' + m.reason if m.reason else ''})")
+    if row.real_circle:
+        lines.append(f"{REAL_CIRCLE}: {row.real_circle}")
     return "\n".join(lines)
+
+
+REAL_CIRCLE = "real circle"  # the label of what an explored verdict covers there (``LedgerRow.real_circle``)
 
 
 def junit_xml(res) -> str:
@@ -105,18 +110,21 @@ def junit_xml(res) -> str:
     for name, value in (("n", res.n), ("ticks", res.ticks), ("segment_length", res.segment_length),
                         ("scheduler", s.scheduler), ("rigid", s.rigid), ("delta", s.delta),
                         ("algorithm", s.algorithm.name), *((f"option {k}", v) for k, v in s.algorithm.options.items()),
-                        ("complete", not res.interrupted)):
+                        ("complete", not res.interrupted),
+                        ("rungs", ",".join(map(str, res.real_scope().rungs))),
+                        ("grid_independent", s.algorithm.grid_independent)):
         shown = str(value).lower() if isinstance(value, bool) else value  # as report.json writes them
         ET.SubElement(props, "property", {"name": _text(name), "value": _text(shown)})
     classname = f"minsum-verify.n{res.n}"
     for c in claims:
         case = ET.SubElement(suite, "testcase", {"name": _text(c.spec.id), "classname": classname,
                                                  "time": f"{sum(m.seconds for m in c.methods):.3f}"})
+        real = f"; {REAL_CIRCLE}: {c.real_circle}" if c.real_circle else ""
         if c.verdict is Verdict.REFUTED:
-            ET.SubElement(case, "failure", {"message": _text(refuted_message(c)), "type": c.verdict.word}).text = \
+            ET.SubElement(case, "failure", {"message": _text(refuted_message(c) + real), "type": c.verdict.word}).text = \
                 _text(first_counterexample(c))
         elif c.verdict is Verdict.UNKNOWN:
-            ET.SubElement(case, "skipped", {"message": _text(unknown_reason(c))})
+            ET.SubElement(case, "skipped", {"message": _text(unknown_reason(c) + real)})
         ET.SubElement(case, "system-out").text = _text(_methods_text(c))
     ET.SubElement(suite, "system-out").text = _text(ledger_text(res))
     ET.indent(root)

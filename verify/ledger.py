@@ -30,7 +30,10 @@ ROW_IDS = tuple(c.id for c in WITH_SOLVABILITY)  # every id a ledger row can hav
 class LedgerRow:
     spec: Claim
     methods: tuple[ClaimResult, ...]
-    traces: tuple = ()  # (positions, property, trace) of counterexample runs
+    traces: tuple = ()  # (positions, property, trace) of counterexample runs (the start's coarse positions)
+    # What the exploration's verdict covers on the real circle (``model.scope``); None for a row explored on the
+    # segment or not explored at all
+    real_circle: str | None = None
 
     @property
     def verdict(self) -> Verdict:

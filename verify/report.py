@@ -16,13 +16,18 @@ from fractions import Fraction
 
 from model.costs import anchored_targets, extremal, optimal_polygons, polygon_through
 from model.errors import InputError
+from model.scope import holds_text, off_grid_line
 from model.geometry import Ring, Segment
 from model.segment import assignment as segment_assignment
 from model.symmetry import reflections
 from scheduler_explorer.properties import PROPERTY_NAMES
 from verify import __version__
+from verify.common import trace_filename
 from verify.figures import circle_svg, contact_sheet, segment_svg, trace_frames
 from verify.jsonout import exact
+from verify.real_circle import (
+    algorithm_kind, ladder_intro, ladder_json, ladder_lines, off_grid_starts, real_circle_lines,
+)
 from verify.synthesis_files import decision_json, text as synthesis_text
 from model.verdicts import Verdict
 from proofs.enumeration import reached
@@ -96,6 +101,11 @@ def ledger_text(res) -> str:
                  "(w) = a weaker check than the claim: its FAIL refutes, its ok does not count.\n"
                  "'starts' = counterexample starts.")
     lines.append("")
+    lines += real_circle_lines(res)
+    if res.ladder is not None:
+        lines.append("")
+        lines += ladder_lines(res)
+    lines.append("")
     lines.append(class_table_text(res))
     if res.interrupted:
         lines.append("")
@@ -108,8 +118,8 @@ def class_table_text(res) -> str:
     t = res.class_table()
     lines = ["class   starts  sym.opt."]
     for k, row in t.items():
-        lines.append(f"{k:<6} {row['starts']:>7} {row['solvable']:>9}")
-    lines.append(f"{'all':<6} {sum(r['starts'] for r in t.values()):>7} {sum(r['solvable'] for r in t.values()):>9}")
+        lines.append(f"{k:<6} {row['starts']:>7} {row['invariant_optimal_polygon']:>9}")
+    lines.append(f"{'all':<6} {sum(r['starts'] for r in t.values()):>7} {sum(r['invariant_optimal_polygon'] for r in t.values()):>9}")
     lines.append(SYM_OPT)
     return "\n".join(lines)
 
@@ -272,14 +282,22 @@ def write_report(res, out_dir: str, argv: list[str]) -> dict:
     md = [f"# minsum-verify report: n = {res.n}", "", "```", header(res), "```", ""]
     if res.interrupted:
         md += ["**INCOMPLETE**: the run was interrupted; what finished is reported, the rest is UNKNOWN.", ""]
-    md += ["## Claims ledger", "", "| claim | verdict | counterexample starts | method: verdict (scope) | statement |",
-           "|---|---|---|---|---|"]
+    md += ["## Claims ledger", "", f"*real circle*: what the explore row's verdict covers on the real circle ({algorithm_kind(res)}).", "",
+           "| claim | verdict | counterexample starts | method: verdict (scope) | real circle | statement |",
+           "|---|---|---|---|---|---|"]
     for c in res.claims:
         how = "<br>".join(f"{m.method}: {m.verdict.word} ({m.scope}{'; ' + m.reason if m.reason else ''})" for m in c.methods)
-        md.append(f"| `{c.spec.id}` | **{c.verdict.word}** | {c.counterexamples or ''} | {how} | {c.spec.statement} |")
+        md.append(f"| `{c.spec.id}` | **{c.verdict.word}** | {c.counterexamples or ''} | {how} | {c.real_circle or ''} | "
+                  f"{c.spec.statement} |")
+    off = off_grid_starts(res)
+    if off:
+        md += ["", f"{off_grid_line(len(off))}: " + "; ".join(_fmt_start(p) for p in off[:MAX_LISTED])
+               + (" ..." if len(off) > MAX_LISTED else "")]
+    if res.ladder is not None:
+        md += ["", "## The refinement ladder", "", ladder_intro(res), "", "```", *ladder_lines(res, limit=None), "```"]
     md += ["", "## Classes", "", SYM_OPT, "", "| class | starts | sym.opt. |", "|---|---|---|"]
     for k, row in res.class_table().items():
-        md.append(f"| {k} | {row['starts']} | {row['solvable']} |")
+        md.append(f"| {k} | {row['starts']} | {row['invariant_optimal_polygon']} |")
     md.append("")
     if res.solvability is not None:
         md += ["## Solvability by any algorithm (`verify synthesize`)", "",
@@ -290,7 +308,7 @@ def write_report(res, out_dir: str, argv: list[str]) -> dict:
     for c in res.claims:
         files = []
         for (pos, prop, tr) in c.traces[:MAX_TRACE_FILES]:
-            name = f"{tr['domain']}-m{tr['ticks']}-{'_'.join(map(str, pos))}-{prop}.json"
+            name = trace_filename(tr)  # a ladder's witness is on its rung's ticks, from the scaled start
             path = os.path.join(cex_dir, name)
             if name not in written_traces:
                 _write(path, json.dumps(tr, indent=1) + "\n")
@@ -310,6 +328,7 @@ def write_report(res, out_dir: str, argv: list[str]) -> dict:
             "counterexample_starts": c.counterexamples,
             "counterexamples": files,
             "witness": exact(witness),
+            "real_circle": c.real_circle,
         })
         if c.verdict is not Verdict.REFUTED:
             continue
@@ -325,8 +344,9 @@ def write_report(res, out_dir: str, argv: list[str]) -> dict:
             _write(fig, sheet)
             for k, frame in enumerate(trace_frames(tr)):
                 _write(os.path.join(fig_dir, f"{_slug(c.spec.id)}-step{k:03d}.svg"), frame)
-            trace_file = os.path.join(cex_dir, f"{tr['domain']}-m{tr['ticks']}-{'_'.join(map(str, pos))}-{prop}.json")
-            md += [f"Shortest counterexample: start {list(pos)}, property `{prop}`, {len(tr['steps'])} steps "
+            trace_file = os.path.join(cex_dir, trace_filename(tr))
+            rung = "" if tr["ticks"] == res.ticks else f" scaled by {tr['ticks'] // res.ticks} onto {tr['ticks']} ticks"
+            md += [f"Shortest counterexample: start {list(pos)}{rung}, property `{prop}`, {len(tr['steps'])} steps "
                    f"(`{replay_command(trace_file)}` in the folder where `verify check` ran):", ""]
             md += ["    " + line for line in narrate(tr)]
             md += ["", f"![{c.spec.id}](figures/{_slug(c.spec.id)}.svg)", ""]
@@ -343,13 +363,20 @@ def write_report(res, out_dir: str, argv: list[str]) -> dict:
             else:
                 md += [f"Witness: `{json.dumps(exact(witness))}`", ""]
     per_start = []
-    for sweep, domain in ((res.circle, "circle"), (res.segment, "segment")):
+    rungs = {} if res.ladder is None else res.ladder.by_positions()
+    for sweep, domain in ((res.decided_circle, "circle"), (res.segment, "segment")):
         if sweep is None:
             continue
         for s in sweep.starts:
             cls = res.classifications[s.positions].subclass if domain == "circle" else "segment"
-            per_start.append({"domain": domain, "positions": list(s.positions), "class": cls, "states": s.states,
-                              "transitions": s.transitions, "complete": s.complete, "verdicts": dict(s.verdicts)})
+            entry = {"domain": domain, "positions": list(s.positions), "class": cls, "states": s.states,
+                     "transitions": s.transitions, "complete": s.complete, "verdicts": dict(s.verdicts)}
+            if domain == "circle":
+                # one entry per rung, the first included: without a ladder, the one grid
+                explored = rungs[s.positions].results if s.positions in rungs else (s,)
+                entry["rungs"] = [{"ticks": k * res.ticks, "verdicts": dict(r.verdicts)} for k, r in enumerate(explored, 1)]
+                entry["off_grid"] = s.off_grid
+            per_start.append(entry)
     report = {
         "format": "minsum-verify/report@1",
         "n": res.n, "ticks": res.ticks, "segment_length": res.segment_length,
@@ -369,14 +396,18 @@ def write_report(res, out_dir: str, argv: list[str]) -> dict:
             "segment_states": res.segment.total_states if res.segment else None,
         },
         "starts": per_start,
-        "z3": [{"id": r.id, "n": r.n, "verdict": r.verdict.proof_word, "seconds": r.seconds,
+        "real_circle": {"algorithm": res.settings.algorithm.name, "grid_independent": res.settings.algorithm.grid_independent,
+                        "rungs": list(res.real_scope().rungs), "holds": holds_text(res.real_scope()),
+                        "off_grid_starts": [list(p) for p in off]},
+        "ladder": None if res.ladder is None else ladder_json(res),
+        "z3": [{"id": r.id, "n": r.n, "verdict": r.verdict.word, "seconds": r.seconds,
                 "witness": exact(r.witness), "reason": r.reason} for r in res.z3],
         "seconds": res.seconds,
     }
     from verify.html import report_html  # here, not at the top: verify.html reads narrate and header from this module
 
     _write(os.path.join(out_dir, "run.txt"), run_text(argv))
-    _write(os.path.join(out_dir, "report.json"), json.dumps(report, indent=1) + "\n")
+    _write(os.path.join(out_dir, "report.json"), json.dumps(exact(report), indent=1) + "\n")
     _write(os.path.join(out_dir, "report.html"), report_html(res, report))
     _write(os.path.join(out_dir, "report.md"), "\n".join(md) + "\n")  # last: see _TOP_FILES
     return report
@@ -452,7 +483,7 @@ def solved_table_text(cmp) -> str:
     widths = [max(len(h), 6) for h in head]
     lines = ["solved: every property holds on every execution; on ticks: an invariant optimal polygon with tick vertices",
              "class  " + "  ".join(f"{h:>{k}}" for h, k in zip(head, widths))]
-    keys = ["starts", "solvable", "on_ticks", *cmp.names]
+    keys = ["starts", "invariant_optimal_polygon", "on_ticks", *cmp.names]
     for cls, row in [*t.items(), ("all", {k: sum(r[k] for r in t.values()) for k in keys})]:
         lines.append(f"{cls:<5}  " + "  ".join(f"{row[k]:>{w}}" for k, w in zip(keys, widths)))
     return "\n".join(lines)
@@ -495,7 +526,7 @@ def write_compare_report(cmp, out_dir: str, argv: list[str]) -> dict:
            "every vertex on a tick, which is what a run on this grid can reach (the adversary can keep a symmetric "
            "start symmetric at every Look).", ""]
     t = cmp.solved_table()
-    keys = ["starts", "solvable", "on_ticks", *cmp.names]
+    keys = ["starts", "invariant_optimal_polygon", "on_ticks", *cmp.names]
     md += ["| class | starts | sym.opt. | on ticks | " + " | ".join(cmp.names) + " |", "|---|" + "---|" * len(keys)]
     for cls, row in [*t.items(), ("all", {k: sum(r[k] for r in t.values()) for k in keys})]:
         md.append(f"| {cls} | " + " | ".join(str(row[k]) for k in keys) + " |")
@@ -529,6 +560,6 @@ def write_compare_report(cmp, out_dir: str, argv: list[str]) -> dict:
         "seconds": {name: r.seconds for name, r in zip(cmp.names, cmp.results)},
     }
     _write(os.path.join(out_dir, "run.txt"), run_text(argv))
-    _write(os.path.join(out_dir, "report.json"), json.dumps(report, indent=1) + "\n")
+    _write(os.path.join(out_dir, "report.json"), json.dumps(exact(report), indent=1) + "\n")
     _write(os.path.join(out_dir, "report.md"), "\n".join(md) + "\n")
     return report
