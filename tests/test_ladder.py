@@ -177,7 +177,9 @@ def test_every_explore_row_says_what_it_covers_on_the_real_circle(n4_ladder):
     holds = holds_text(scope_of(get_algorithm("paper"), 16, ladder=2))
     by = {c["id"]: c for c in report["claims"]}
     assert by["obs-02"]["verdict"] == "REFUTED"
-    assert by["obs-02"]["real_circle"] == "an execution of the real circle (stops at multiples of 1/16, any δ ≤ 1/16)"
+    # its witness, re-executed by the continuous simulator (``verify.real_circle.recheck_real``)
+    assert by["obs-02"]["real_circle"] == ("an execution of the real circle (stops at multiples of 1/16, any δ ≤ 1/16), "
+                                           "re-checked by the simulator")
     assert by["lem-correct-symu"]["real_circle"] == holds
     assert by["r-2"]["real_circle"] is None and by["l-1"]["real_circle"] is None  # enumeration; the segment
     assert report["real_circle"]["holds"] == holds and report["real_circle"]["rungs"] == [16, 32]
@@ -249,7 +251,7 @@ def test_explore_with_a_ladder_text_and_json(tmp_path):
     assert err.splitlines()[0].startswith("rung 16 ticks: 8 states") and err.splitlines()[1].startswith("rung 32 ticks")
     line = next(x for x in out.splitlines() if x.strip().startswith("min_sum") and "combined" not in x and "no" in x)
     assert line.split()[:5] == ["min_sum", "HOLDS", "REFUTED", "REFUTED", "no"]
-    assert (tmp_path / "circle-m32-0_6_12_20-min_sum.json").exists()
+    assert len(list(tmp_path.glob("*/circle-m32-0_6_12_20-min_sum.json"))) == 1  # in the run's own folder
     rc, out, _ = run("explore", "--ticks", "16", "0,3,6,10", "--ladder", "2", "--out", tmp_path, "--json")
     d = json.loads(out)
     assert [r["ticks"] for r in d["rungs"]] == [16, 32]

@@ -23,7 +23,7 @@ from model.symmetry import symmetry_group
 from scheduler_explorer.explorer import ExploreSettings, explore_start
 from scheduler_explorer.sweep import run_sweep
 from verify.args import algorithm_names
-from verify.check import invariant_on_ticks, solved, solved_starts
+from verify.compare import invariant_on_ticks, solved, solved_starts
 
 REPAIRED = get_algorithm("repaired")
 PAPER = get_algorithm("paper")
@@ -58,7 +58,7 @@ def test_a_start_whose_invariant_polygons_are_on_half_ticks_is_left_alone():
     # 0,1,6,11 @ 16: its one invariant optimal polygon has vertices at 2.5, 6.5, ...; no run on 16 ticks
     # reaches it, and the robots do not move (a deadlock, but no collision and no min_sum violation).
     ring = Ring(16, (0, 1, 6, 11))
-    assert classify(ring).solvable and not invariant_on_ticks(classify(ring))
+    assert classify(ring).has_invariant_optimal_polygon and not invariant_on_ticks(classify(ring))
     assert repaired.plan(ring).routine == "stop:no-invariant-polygon"
     assert verdicts(REPAIRED, 16, ring.positions) == dict(HOLDS, terminates="violated")
     # on twice the ticks the polygon is on the grid, and it is reached

@@ -20,7 +20,7 @@ from model.algorithms.repaired_geometry import cost, cost_end_of_full_rate, d_st
 from model.geometry import all_rings
 from scheduler_explorer.explorer import ExploreSettings
 from scheduler_explorer.sweep import run_sweep
-from verify.check import solved
+from verify.compare import solved
 
 ALG = get_algorithm("repaired-real")
 

@@ -19,7 +19,7 @@ from scheduler_explorer.explorer import ExploreSettings
 from scheduler_explorer.sweep import run_sweep
 from synthesis.cegar import Budget
 from synthesis.plan import Scope, decide
-from verify.check import invariant_on_ticks, solved
+from verify.compare import invariant_on_ticks, solved
 
 
 def _missed(n: int, ticks: int, starts=None) -> tuple[list, dict]:

@@ -17,8 +17,8 @@ from verify.args import algorithm_names, positive_int, positive_seconds, robot_c
 from scheduler_explorer.ladder import check_ladder
 from verify.check import (
     LADDER_NO_SOLVABILITY, MAX_STARTS, Count, Z3Progress, default_segment_length, default_ticks, estimate_work, run_check,
-    run_compare,
 )
+from verify.compare import run_compare
 from verify.cli import interrupted
 from verify.common import (
     add_semantics_arguments, cannot_write, check_output_dir, check_output_file, load_json, read_text,

@@ -11,6 +11,8 @@ from model.scope import off_grid_line
 from model.verdicts import Verdict
 from proofs.registry import BY_ID
 from scheduler_explorer.properties import PROPERTY_NAMES
+from scheduler_explorer.sim_trace import RecheckError, recheck_witness
+from verify.common import trace_filename
 
 
 def _fmt_start(pos) -> str:
@@ -104,3 +106,22 @@ def ladder_json(res) -> dict:
             "changed": {p: [list(s.positions) for s in lad.changed(p)] for p in PROPERTY_NAMES},
             "claims": {cid: {"starts": total, "changed": [list(s.positions) for s in changed]}
                        for cid, total, changed in ladder_claims(res)}}
+
+
+def recheck_real(res) -> dict[str, bool]:
+    """Every circle witness of a grid-independent algorithm re-executed by the continuous simulator
+    (``sim_trace.recheck_witness``): trace file name -> whether the violation showed again on real positions.
+    A grid-dependent algorithm's witnesses are not executions of the real circle, so none is re-checked."""
+    sweep = res.decided_circle
+    if sweep is None or not res.settings.algorithm.grid_independent or res.settings.rigid \
+            or res.settings.scheduler != "async":
+        return {}
+    out = {}
+    for s in sweep.starts:
+        for _, tr in s.traces:
+            try:
+                recheck_witness(tr)
+                out[trace_filename(tr)] = True
+            except RecheckError:
+                out[trace_filename(tr)] = False
+    return out
