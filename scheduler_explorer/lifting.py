@@ -9,7 +9,7 @@ recorded.  Traces (``trace.build_trace``) and the fair-cycle check
 
 from __future__ import annotations
 
-from scheduler_explorer.semantics import Step, apply_step, positions_of, successors
+from scheduler_explorer.semantics import Step, all_idle, apply_step, positions_of, successors
 
 
 def follow(sem, oracle, canonicalizer, c, target_canon, pred=None):
@@ -50,6 +50,40 @@ def null_lookers(oracle, state) -> set[int]:
     return {i for k, i in enumerate(order) if state[i][1] < 0 and None in choices[k]}
 
 
+def may_look(sem, state) -> bool:
+    """Whether a robot may Look in ``state``: always in ASYNC; in SSYNC and FSYNC only between rounds
+    (every robot idle), since a robot left out of a round cannot Look while the others move."""
+    return sem.scheduler == "async" or all_idle(state)
+
+
+def null_look(robot: int) -> Step:
+    """A null Look (the semantics' self-loop: the robot stays idle)."""
+    return Step("look", robot, None, 1)
+
+
+def with_null_looks(sem, oracle, steps: list[Step], states: list, loop_at: int) -> int:
+    """Write a null Look into the cycle ``states[loop_at:]`` for every robot that has no step in it but
+    may Look null at one of its states (the first such state); return how many were written.
+
+    The cycle is then fair on its face: every robot acts in its steps.  A null Look leaves the state
+    as it is, so it is inserted with a copy of the state it is taken in; in SSYNC and FSYNC it joins
+    the Looks of the round that starts there.
+    """
+    acting = {st.robot for st in steps[loop_at:]}  # steps[k] leads from states[k] to states[k + 1]
+    inserts = []
+    for k in range(loop_at, len(states) - 1):  # the last state is the first one again
+        if len(acting) == len(states[k]):
+            break
+        if may_look(sem, states[k]):
+            for i in sorted(null_lookers(oracle, states[k]) - acting):
+                inserts.append((k, i))
+                acting.add(i)
+    for k, i in reversed(inserts):  # from the back, so the earlier indices stay valid
+        steps.insert(k, null_look(i))
+        states.insert(k + 1, states[k])
+    return len(inserts)
+
+
 def lift_cycle(states, walk, canon, sem, oracle, concrete=None):
     """Lift a closed walk of reduced states to a concrete cycle; report whether it is fair.
 
@@ -58,13 +92,15 @@ def lift_cycle(states, walk, canon, sem, oracle, concrete=None):
     so the walk boundaries eventually repeat -- but not necessarily at the
     first state.  The cycle runs from the first repeated boundary state:
     ``states[loop_at]`` (``loop_at`` > 0 when a prefix leads into it).
-    Fair: every robot acts in the cycle, a null Look counting.
+    Fair: every robot acts in the cycle, a null Look counting; the null
+    Looks that make it fair are written into the cycle's steps
+    (``with_null_looks``), so that a trace shows its fairness.
     """
     c = states[walk[0]] if concrete is None else concrete
     steps: list[Step] = []
     seq = [c]
     n = len(c)
-    seen = {c: (0, 0)}  # boundary state -> (index in seq, index in steps)
+    seen = {c: 0}  # boundary state -> its index in seq
     targets = [states[k] for k in walk[1:]]
     while True:
         for nxt in targets:
@@ -72,12 +108,9 @@ def lift_cycle(states, walk, canon, sem, oracle, concrete=None):
             c = run_steps(sem, c, tr, steps, seq)
         if c in seen:
             break
-        seen[c] = (len(seq) - 1, len(steps))
-    loop_at, first_step = seen[c]
-    actors = {st.robot for st in steps[first_step:]}
-    for s in seq[loop_at:]:
-        if len(actors) == n:
-            break
-        actors |= null_lookers(oracle, s)
-    return {"steps": steps, "states": seq, "loop_at": loop_at, "cycle_steps": len(steps) - first_step,
+        seen[c] = len(seq) - 1
+    loop_at = seen[c]  # seq holds one state more than steps, so the cycle's first step is steps[loop_at]
+    with_null_looks(sem, oracle, steps, seq, loop_at)
+    actors = {st.robot for st in steps[loop_at:]}
+    return {"steps": steps, "states": seq, "loop_at": loop_at, "cycle_steps": len(steps) - loop_at,
             "fair": actors == set(range(n))}

@@ -66,6 +66,9 @@ ASSERTIONS = {
     "table_complete": None,  # an exporter bug, not a property
 }
 DEADLOCK = "deadlock"  # SPIN's invalid end state: the deadlock part of terminates
+# Values per array initialiser: SPIN 6.5's parser runs out of stack ("memory exhausted") at about 9,996
+# values in one initialiser, so a larger table is split into arrays of this many (measured: 9,995 parse).
+TABLE_PIECE = 8192
 
 
 @dataclass
@@ -86,15 +89,10 @@ class PromelaModel:
 
 def default_command(ticks: int, positions, settings: ExploreSettings) -> str:
     """The ``verify export-promela`` command line that produces this model."""
-    parts = ["verify export-promela", f"--ticks {ticks}"]
-    if settings.domain == "segment":
-        parts.append("--segment")
-    parts.append(",".join(str(p) for p in sorted(positions)))
-    parts.append(f"--scheduler {settings.scheduler}")
-    parts.append("--rigid" if settings.rigid else f"--delta {settings.delta}")
-    parts.append(f"--algorithm {settings.algorithm.name}")
-    for k, v in settings.algorithm.option_items:
-        parts.append(f"--option {k}={v}")
+    parts = ["verify export-promela", f"--ticks {ticks}", *(["--segment"] if settings.domain == "segment" else []),
+             ",".join(str(p) for p in sorted(positions)), f"--scheduler {settings.scheduler}",
+             "--rigid" if settings.rigid else f"--delta {settings.delta}", f"--algorithm {settings.algorithm.name}",
+             *(f"--option {k}={v}" for k, v in settings.algorithm.option_items)]
     return " ".join(parts)
 
 
@@ -125,8 +123,7 @@ def build_model(ticks: int, positions, settings: ExploreSettings, command: str |
     states, transitions = expected_counts(exploration, start)
     gen = _Generator(ticks, start, full, oracle, configs, exploration,
                      command or default_command(ticks, start, settings), transitions)
-    text = gen.render()
-    return PromelaModel(text, ticks, start, settings, exploration, configs, gen.checks, gen.polygon,
+    return PromelaModel(gen.render(), ticks, start, settings, exploration, configs, gen.checks, gen.polygon,
                         states, transitions)
 
 
@@ -222,6 +219,7 @@ class _Generator:
             checks.append("reaches_optimum")
         checks.append(DEADLOCK)
         self.checks = tuple(checks)
+        self.values = self.table_values()
 
     # expressions ----------------------------------------------------------
 
@@ -246,7 +244,7 @@ class _Generator:
             out.append(f"#define SIDX{i} ({' + '.join(terms) if terms else '0'})")
         out += [
             "/* colex rank of the configuration: sum over robots of C(pos, 1 + sorted index) */",
-            "#define RANK (" + " + ".join(f"binom[pos[{i}] * (N + 1) + 1 + SIDX{i}]" for i in range(n)) + ")",
+            "#define RANK (" + " + ".join(self.at("binom", f"pos[{i}] * (N + 1) + 1 + SIDX{i}") for i in range(n)) + ")",
             "/* where the answer in slot s of the robot with sorted index si is, in the current configuration */",
             "#define CH(si, s) ((cfg * N + (si)) * 2 + (s))",
             "/* x moved by d ticks (d > -M) */",
@@ -258,43 +256,45 @@ class _Generator:
             out.append("/* in a round: robot i's answer (rs[i] != 0), and how far away its target is */")
             for i in range(n):
                 c = f"CH(SIDX{i}, rs[{i}] - 1)"
-                dist = (f"((((chT[{c}] - 1) - pos[{i}]) * (chD[{c}] - 1)) % M + M) % M" if self.circle
-                        else f"(((chT[{c}] - 1) - pos[{i}]) * (chD[{c}] - 1))")
+                t, d = self.at("chT", c), self.at("chD", c)
+                dist = (f"(((({t} - 1) - pos[{i}]) * ({d} - 1)) % M + M) % M" if self.circle
+                        else f"((({t} - 1) - pos[{i}]) * ({d} - 1))")
                 out.append(f"#define DIST{i} ({dist})")
         out.append("")
         return out
 
     def lookup(self) -> list[str]:
+        mid, lo = self.at("ranks", "mid"), self.at("ranks", "lo")
         return [
             "/* newcfg = the id of the configuration {pos}, 0 when it is not tabled:",
             "   binary search of its rank among the ranks of the tabled configurations */",
             "inline lookup_cfg() {",
             "  r = RANK; lo = 0; hi = NCFG;",
             "  do",
-            "  :: lo < hi -> mid = (lo + hi) / 2; if :: ranks[mid] < r -> lo = mid + 1 :: else -> hi = mid fi",
+            f"  :: lo < hi -> mid = (lo + hi) / 2; if :: {mid} < r -> lo = mid + 1 :: else -> hi = mid fi",
             "  :: else -> break",
             "  od;",
-            "  newcfg = (ranks[lo] == r -> lo + 1 : 0)  /* ranks[NCFG] is a sentinel above every rank */",
+            f"  newcfg = ({lo} == r -> lo + 1 : 0)  /* ranks[NCFG] is a sentinel above every rank */",
             "}",
             "",
         ]
 
     def goal_test(self) -> str:
         # Between rounds every robot is idle.
-        return "cfg != 0 && goal[cfg]" if self.sync else "cfg != 0 && ALL_IDLE && goal[cfg]"
+        goal = self.at("goal", "cfg")
+        return f"cfg != 0 && {goal}" if self.sync else f"cfg != 0 && ALL_IDLE && {goal}"
 
     # tables ---------------------------------------------------------------
 
-    def tables(self) -> list[str]:
+    def table_values(self) -> dict[str, list[int]]:
+        """Every table of the model, by name (see ``tables`` for what each holds)."""
         n, L = self.n, self.L
         k_of = {c: k + 1 for k, c in enumerate(self.configs)}
         binom = [comb(p, k) for p in range(L) for k in range(n + 1)]
         ranks = [_rank(c) for c in self.configs] + [comb(L, n)]  # a sentinel no rank reaches
         ch_t = [0] * ((len(self.configs) + 1) * n * 2)  # target + 1; 0: none (initialisers take no negatives)
         ch_d = [1] * len(ch_t)  # direction + 1
-        dstar = [0]
-        goal = [0]
-        optimal = [0]
+        dstar, goal, optimal = [0], [0], [0]  # configuration id 0: none (after a collision)
         d0 = self.oracle.d_star(self.start)
         for c, k in k_of.items():
             choices = self.oracle.choices(c)
@@ -309,30 +309,52 @@ class _Generator:
                     ch_t[(k * n + si) * 2 + slot] = t + 1
                     ch_d[(k * n + si) * 2 + slot] = d + 1
             dstar.append(self.oracle.d_star(c))
-            g = is_goal(self.oracle.spec, c)
-            goal.append(int(g))
+            goal.append(int(g := is_goal(self.oracle.spec, c)))
             optimal.append(int(not (g and self.circle and matching_cost(self.start, c, self.m) != d0)))
         allowed = [int(p in set(self.polygon)) for p in range(L)] if self.polygon is not None else [1] * L
-        out = [
-            "/* C(p, k) at binom[p * (N + 1) + k]: the colex rank of sorted positions c_1 < ... < c_n is sum_k C(c_k, k). */",
-            _array("binom", binom),
-            f"/* the ranks of the {len(self.configs)} tabled configurations, increasing: configuration id k + 1 has rank ranks[k] */",
-            _array("ranks", ranks),
-            "/* the algorithm's decisions: the robot with sorted index s in configuration c commits, in slot 0 or 1\n"
-            "   (the distinct answers over its two frame orientations), to target chT[(c * N + s) * 2 + slot] - 1\n"
-            "   travelling in direction chD[...] - 1 (+1 clockwise / increasing); chT = 0: no such answer (a null\n"
-            "   move).  Stored plus one because Promela initialisers take no negative numbers. */",
-            _array("chT", ch_t),
-            _array("chD", ch_d),
-            "/* D* of each configuration */",
-            _array("dstar", dstar),
-            "/* 1: a regular n-gon (circle) / the targets (segment) */",
-            _array("goal", goal),
-            "/* 0: a regular n-gon that is not optimal for the start (reaches_optimum) */",
-            _array("optimal", optimal),
-            "/* 1: a vertex of the polygon the start fixes (target_invariance) */",
-            _array("allowed", allowed),
-        ]
+        return {"binom": binom, "ranks": ranks, "chT": ch_t, "chD": ch_d, "dstar": dstar, "goal": goal,
+                "optimal": optimal, "allowed": allowed}
+
+    def at(self, name: str, index: str) -> str:
+        """The expression reading table ``name`` at ``index``: ``name[index]``, or through ``name_at`` when
+        the table is split into pieces (``TABLE_PIECE``)."""
+        if len(self.values[name]) <= TABLE_PIECE:
+            return f"{name}[{index}]"
+        return f"{name}_at({index})"
+
+    def table(self, name: str) -> list[str]:
+        """The declaration of one table: one array, or pieces of at most ``TABLE_PIECE`` values and a macro that
+        picks the piece (SPIN's parser takes at most about 10,000 values in one initialiser)."""
+        values = self.values[name]
+        if len(values) <= TABLE_PIECE:
+            return [_array(name, values)]
+        pieces = [values[i:i + TABLE_PIECE] for i in range(0, len(values), TABLE_PIECE)]
+        out = [_array(f"{name}_{k}", piece) for k, piece in enumerate(pieces)]
+        pick = f"{name}_{len(pieces) - 1}[(x) - {(len(pieces) - 1) * TABLE_PIECE}]"
+        for k in range(len(pieces) - 2, -1, -1):
+            pick = f"((x) < {(k + 1) * TABLE_PIECE} -> {name}_{k}[(x) - {k * TABLE_PIECE}] : {pick})"
+        out.append(f"#define {name}_at(x) {pick}")
+        return out
+
+    def tables(self) -> list[str]:
+        out = []
+        for comment, names in (
+            ("/* C(p, k) at binom[p * (N + 1) + k]: the colex rank of sorted positions c_1 < ... < c_n is sum_k C(c_k, k). */",
+             ("binom",)),
+            (f"/* the ranks of the {len(self.configs)} tabled configurations, increasing: configuration id k + 1 has rank "
+             "ranks[k] */", ("ranks",)),
+            ("/* the algorithm's decisions: the robot with sorted index s in configuration c commits, in slot 0 or 1\n"
+             "   (the distinct answers over its two frame orientations), to target chT[(c * N + s) * 2 + slot] - 1\n"
+             "   travelling in direction chD[...] - 1 (+1 clockwise / increasing); chT = 0: no such answer (a null\n"
+             "   move).  Stored plus one because Promela initialisers take no negative numbers. */", ("chT", "chD")),
+            ("/* D* of each configuration */", ("dstar",)),
+            ("/* 1: a regular n-gon (circle) / the targets (segment) */", ("goal",)),
+            ("/* 0: a regular n-gon that is not optimal for the start (reaches_optimum) */", ("optimal",)),
+            ("/* 1: a vertex of the polygon the start fixes (target_invariance) */", ("allowed",)),
+        ):
+            out.append(comment)
+            for name in names:
+                out += self.table(name)
         return out
 
     # process --------------------------------------------------------------
@@ -343,7 +365,7 @@ class _Generator:
             f"{indent}if",
             f"{indent}:: cfg == 0 -> goto end_collision",
             f"{indent}:: {self.goal_test()} ->",
-            f"{indent}     reaches_optimum = optimal[cfg]; assert(reaches_optimum); goto end_goal",
+            f"{indent}     reaches_optimum = {self.at('optimal', 'cfg')}; assert(reaches_optimum); goto end_goal",
             f"{indent}:: else -> skip",
             f"{indent}fi",
         ]
@@ -353,7 +375,7 @@ class _Generator:
         return [
             f"{indent}lookup_cfg();",
             f"{indent}table_complete = (newcfg > 0); assert(table_complete);",
-            f"{indent}min_sum = (dstar[cfg] - dstar[newcfg] == {moved}); assert(min_sum);",
+            f"{indent}min_sum = ({self.at('dstar', 'cfg')} - {self.at('dstar', 'newcfg')} == {moved}); assert(min_sum);",
             f"{indent}cfg = newcfg",
         ]
 
@@ -366,11 +388,11 @@ class _Generator:
                 c = self.ch(i, slot)
                 out += [
                     f"  :: d_step {{ /* robot {i} Looks and commits to its answer in slot {slot} */",
-                    f"       tgt[{i}] < 0 && chT[{c}] > 0 ->",
+                    f"       tgt[{i}] < 0 && {self.at('chT', c)} > 0 ->",
                     f"       idx = {c};",
-                    f"       tgt[{i}] = chT[idx] - 1; dir[{i}] = chD[idx] - 1; moved[{i}] = 0;",
+                    f"       tgt[{i}] = {self.at('chT', 'idx')} - 1; dir[{i}] = {self.at('chD', 'idx')} - 1; moved[{i}] = 0;",
                     f'       printf("@@ look {i} %d %d\\n", tgt[{i}], dir[{i}]);',
-                    f"       target_invariance = allowed[tgt[{i}]]; assert(target_invariance)",
+                    f"       target_invariance = {self.at('allowed', f'tgt[{i}]')}; assert(target_invariance)",
                     "     }",
                 ]
             others = " && ".join(f"y != pos[{j}]" for j in range(n) if j != i) or "true"
@@ -411,7 +433,7 @@ class _Generator:
     def round_option(self) -> list[str]:
         n = self.n
         ssync = self.s.scheduler == "ssync"
-        has_move = " || ".join(f"chT[{self.ch(i, 0)}] > 0" for i in range(n))
+        has_move = " || ".join(f"{self.at('chT', self.ch(i, 0))} > 0" for i in range(n))
         out = [
             f"  :: atomic {{ /* one {'SSYNC' if ssync else 'FSYNC'} round: "
             f"{'a subset of' if ssync else 'all'} the robots with a move Look at this configuration */",
@@ -420,9 +442,9 @@ class _Generator:
         for i in range(n):
             out += [
                 f"       if /* robot {i}: which answer{', or not activated' if ssync else ''} */",
-                f"       :: chT[{self.ch(i, 0)}] > 0 -> rs[{i}] = 1",
-                f"       :: chT[{self.ch(i, 1)}] > 0 -> rs[{i}] = 2",
-                f"       :: {'true' if ssync else f'chT[{self.ch(i, 0)}] == 0'} -> skip",
+                f"       :: {self.at('chT', self.ch(i, 0))} > 0 -> rs[{i}] = 1",
+                f"       :: {self.at('chT', self.ch(i, 1))} > 0 -> rs[{i}] = 2",
+                f"       :: {'true' if ssync else self.at('chT', self.ch(i, 0)) + ' == 0'} -> skip",
                 f"       fi;",
             ]
         for i in range(n):
@@ -452,8 +474,8 @@ class _Generator:
                 f"         if",
                 f"         :: rs[{i}] != 0 ->",
                 f"            idx = {c};",
-                f'            printf("@@ look {i} %d %d\\n", chT[idx] - 1, chD[idx] - 1);',
-                f"            target_invariance = target_invariance && allowed[chT[idx] - 1]",
+                f'            printf("@@ look {i} %d %d\\n", {self.at("chT", "idx")} - 1, {self.at("chD", "idx")} - 1);',
+                f"            target_invariance = target_invariance && {self.at('allowed', self.at('chT', 'idx') + ' - 1')}",
                 f"         :: else -> skip",
                 f"         fi;",
             ]
@@ -462,7 +484,7 @@ class _Generator:
             out += [
                 f"         if /* robot {i} sweeps its arc (or its point) */",
                 f"         :: rs[{i}] != 0 ->",
-                f"            idx = {c}; y = pos[{i}]; j = 0; dirs[{i}] = chD[idx] - 1;",
+                f"            idx = {c}; y = pos[{i}]; j = 0; dirs[{i}] = {self.at('chD', 'idx')} - 1;",
                 f"            do",
                 f"            :: true ->",
                 f"               if :: swept[y] -> collision_free = 0 :: else -> swept[y] = 1 fi;",
@@ -470,7 +492,7 @@ class _Generator:
                 f"               y = {self.step('y', f'dirs[{i}]')}; j++;",
                 f'               printf("@@ move {i} %d\\n", y)',
                 f"            od;",
-                f'            if :: y != chT[idx] - 1 -> printf("@@ stop {i}\\n") :: else fi',
+                f'            if :: y != {self.at("chT", "idx")} - 1 -> printf("@@ stop {i}\\n") :: else fi',
                 f"         :: else -> if :: swept[pos[{i}]] -> collision_free = 0 :: else -> swept[pos[{i}]] = 1 fi",
                 f"         fi;",
             ]

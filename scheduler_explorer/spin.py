@@ -184,10 +184,15 @@ class Compiled:
         spin, gcc = require_tools()
         self.model = model
         self.timeout = timeout
-        self.dir = _Workdir(keep)
         self.pml = "model.pml"
-        with open(os.path.join(self.dir.path, self.pml), "w", encoding="utf-8") as f:
-            f.write(model.text)
+        self.dir = None
+        try:
+            self.dir = _Workdir(keep)
+            with open(os.path.join(self.dir.path, self.pml), "w", encoding="utf-8") as f:
+                f.write(model.text)
+        except OSError as e:  # a --keep folder that cannot hold files (a pseudo file system, a full disk)
+            self.close()
+            raise InputError(f"cannot write the model into {keep or 'a temporary folder'}: {e.strerror or e}") from None
         t0 = time.perf_counter()
         r = _run([spin, "-a", self.pml], self.dir.path, timeout)
         if r.returncode != 0 or not os.path.exists(os.path.join(self.dir.path, "pan.c")):
@@ -232,7 +237,8 @@ class Compiled:
         return parse_steps(r.stdout)
 
     def close(self):
-        self.dir.close()
+        if self.dir is not None:
+            self.dir.close()
 
 
 _STEP = re.compile(r"@@ (look|move|stop) (-?\d+)(?: (-?\d+))?(?: (-?\d+))?")

@@ -18,19 +18,25 @@ import json
 from importlib import resources
 
 from model.algorithms.registry import Algorithm, get_algorithm
+from model.algorithms.table import PREFIX as TABLE_PREFIX
 from model.algorithms.table import table_from_json
 from model.costs import matching_cost
 from model.classes import class_of
 from model.errors import InputError
 from scheduler_explorer import violations as V
 from scheduler_explorer.goals import is_goal
-from scheduler_explorer.lifting import follow, lift_cycle, null_lookers, run_steps
+from scheduler_explorer.lifting import follow, lift_cycle, may_look, null_lookers, run_steps
 from scheduler_explorer.oracle import DomainSpec, NaiveOracle
 from scheduler_explorer.semantics import (  # apply_step: re-exported, the trace format's step rule
     Semantics, Step, all_idle, apply_step, initial_state, positions_of, successors,
 )
 
 FORMAT = "minsum-verify/trace@1"
+# Keys of a trace's violation that state no fact about the run (who wrote it), so replay has nothing to
+# recompute; every other key is one of the violation's numbers, and replay refuses a key it does not know.
+VIOLATION_NOTES = ("found_by",)
+# A lasso's states as traces gave them before they counted their own cycle (``violations.fair_cycle``).
+LEGACY_CYCLE_STATES = "cycle_states"
 
 
 def state_dicts(state) -> list[dict]:
@@ -77,7 +83,7 @@ def build_trace(expl, v) -> dict:
         steps.extend(lifted["steps"])
         states.extend(lifted["states"][1:])
     polygon = list(expl.start_polygons[0]) if len(expl.start_polygons) == 1 else None
-    detail = real_violation(v.prop, sem, expl.oracle, expl.start, states, steps, polygon, loop_start, v.detail)
+    detail = real_violation(v.prop, sem, expl.oracle, expl.start, states, steps, polygon, loop_start)
     d_star = [expl.oracle.d_star(positions_of(s)) if len(set(positions_of(s))) == len(s) else None for s in states]
     return trace_dict(sem, expl.settings.algorithm, v.prop, expl.start, steps, states, loop_start, polygon, d_star, detail)
 
@@ -115,11 +121,13 @@ def _last_round(steps) -> int:
     return j
 
 
-def real_violation(prop, sem, oracle, start, states, steps, polygon, loop_start, recorded) -> dict:
+def real_violation(prop, sem, oracle, start, states, steps, polygon, loop_start, recorded=None) -> dict:
     """The violation's detail computed from a concrete run (robot identities, real positions), with
     ``violations``' messages.  The explorer recorded it in the frame of a reduced state; a trace states
-    it in its own, and replay recomputes it to check the trace's numbers.  ``recorded`` supplies what
-    the run cannot show: the number of reduced states of a cycle."""
+    it in its own, and replay recomputes it to check the trace's numbers.  Every number comes from the
+    run: a cycle's states are the distinct states of the trace's cycle (``violations.lasso``), not the
+    explorer's component, which replay could not recount.  ``recorded`` (the explorer's detail) is not
+    read; it stays for the callers that pass it."""
     final = states[-1]
     sync = sem.scheduler != "async"
     j = _last_round(steps) if sync else len(steps) - 1
@@ -147,7 +155,7 @@ def real_violation(prop, sem, oracle, start, states, steps, polygon, loop_start,
         return {}
     if prop == "terminates":
         if loop_start is not None:
-            return V.fair_cycle([0], len(steps) - loop_start, recorded.get("cycle_states")).detail
+            return V.lasso(len(steps) - loop_start, len(set(states[loop_start:]))).detail
         pos = positions_of(final)
         return V.deadlock(0, pos, oracle.d_star(pos),
                           class_of(sem.spec.config(pos)) if sem.circle else None).detail
@@ -214,10 +222,38 @@ def validate_trace_shape(trace) -> None:
 def replay(trace: dict) -> list[dict]:
     """Re-execute ``trace``; return one record per state; raise ReplayError if it does not reproduce.
 
-    Checks: every step is legal under the trace's scheduler; every Look
-    commits to what the named algorithm returns for the configuration at that
-    moment in one of the two frame orientations (recomputed from scratch, no
-    cache); every recorded state matches; and the violation is there.
+    Every field the trace carries, and what replay does with it (the schema refuses any other field,
+    and InputError is raised for a value that cannot be taken at all):
+
+    - ``format``: must be ``minsum-verify/trace@1``.
+    - ``domain``, ``ticks``, ``scheduler``, ``rigid``, ``delta``: the semantics the run is re-executed under.
+    - ``algorithm``, ``options``, ``table``: the algorithm asked again at every Look, from scratch (no
+      cache).  ``options``: each must be an option of ``model.algorithms.options`` with one of its
+      values; one left out takes its default.  ``table`` is required for a ``table:`` algorithm (its
+      decisions travel in the trace) and refused for any other; a table takes no options.
+    - ``n``: must be the number of initial positions.
+    - ``initial``: the start, sorted, distinct and on the grid; robot i starts at ``initial[i]``.
+    - ``steps``: each re-executed.  It must be legal under the scheduler (in SSYNC and FSYNC, rounds:
+      Looks at a configuration where every robot is idle, then moves and stops; a robot Looks at most
+      once in a round; in FSYNC every robot the algorithm would move Looks); a Look must commit to one of
+      the algorithm's decisions at that moment, in one of the two frame orientations, and a null Look
+      (``target`` null) is allowed only where the algorithm may leave the robot where it is.
+    - ``states``: each compared with the replayed state (every robot's position and pending target),
+      the start and a collision state included.
+    - ``d_star``: recomputed for every state and compared.
+    - ``polygon``: recomputed: the polygon the algorithm fixes at the start when its decisions there
+      name exactly one, else null.
+    - ``property``: which violation ``_confirm`` requires the run to show.
+    - ``loop_start``: null but for a ``terminates`` lasso, whose cycle ``states[loop_start:]`` must have a
+      step, return to its first state, never pass through the goal and be fair: every robot has a step
+      in it.  Cycles carry their null Looks as steps; a trace written before they did may leave them
+      out, so a robot that may Look null at a state of the cycle (between rounds in SSYNC and FSYNC)
+      counts as acting there too.
+    - ``violation``: every key recomputed from the run (``real_violation``, ``text`` included) and
+      compared; the notes of ``VIOLATION_NOTES`` (who wrote the trace) state nothing to recompute; any
+      other key is refused.  The one number taken as written: ``cycle_states`` of a lasso written
+      before lassos counted their own distinct states (``cycle_distinct_states``); it gave the size of
+      the explorer's component, which the trace does not hold, and replay still recounts the steps.
     """
     validate_trace_shape(trace)
     alg = _algorithm_of(trace)
@@ -227,17 +263,26 @@ def replay(trace: dict) -> list[dict]:
     start = tuple(int(x) for x in trace["initial"])
     if list(start) != sorted(start):
         raise InputError("initial positions must be sorted (robot i is the i-th from tick 0)")
+    if trace["n"] != len(start):
+        raise InputError(f"initial has {len(start)} position(s), but n is {trace['n']}")
     spec.config(start)
+    _check_fields(trace)
     state = initial_state(start)
     steps = _steps_of(trace)
     records = [{"state": state, "step": None, "d_star": oracle.d_star(positions_of(state))}]
     if _recorded(trace["states"][0]) != state_dicts(state):
         raise ReplayError("the recorded start differs from the robots at 'initial'")
     polygon = trace.get("polygon")
+    fixed = _start_polygons(oracle, start)
+    if polygon != (list(fixed[0]) if len(fixed) == 1 else None):
+        said = "one polygon" if len(fixed) == 1 else f"{len(fixed)} polygons, so the trace's polygon is null"
+        raise ReplayError(f"the trace's polygon is {polygon}, but the algorithm's decisions at the start name "
+                          f"{said}: {[list(p) for p in fixed]}")
     commits = []
     round_start = None
     looking = False
     round_moves: dict[int, list[int]] = {}
+    round_looks: dict[int, bool] = {}  # robot -> whether its Look in this round committed to a move
     last_round_collision = None
     sync = sem.scheduler != "async"
     for k, st in enumerate(steps):
@@ -248,8 +293,12 @@ def replay(trace: dict) -> list[dict]:
                     if not all_idle(before):
                         raise ReplayError(f"step {k}: a synchronous round starts while a robot still moves")
                     if round_start is not None:
+                        _check_round(sem, oracle, round_start, round_looks, k)
                         last_round_collision = _close_round(sem, round_start, round_moves)
-                    round_start, round_moves, looking = before, {}, True
+                    round_start, round_moves, round_looks, looking = before, {}, {}, True
+                if st.robot in round_looks:
+                    raise ReplayError(f"step {k}: robot {st.robot} looks twice in one round")
+                round_looks[st.robot] = st.target is not None
             else:
                 if round_start is None:
                     raise ReplayError(f"step {k}: a {st.action} outside any round")
@@ -286,18 +335,26 @@ def replay(trace: dict) -> list[dict]:
         if state_dicts(state) != _recorded(trace["states"][k + 1]):
             raise ReplayError(f"step {k}: the recorded state differs from the replayed one")
     if sync and round_start is not None:
+        _check_round(sem, oracle, round_start, round_looks, len(steps))
         last_round_collision = _close_round(sem, round_start, round_moves)
     _confirm(trace, sem, oracle, start, records, polygon, commits, last_round_collision, steps)
-    want = real_violation(trace["property"], sem, oracle, start, [r["state"] for r in records], steps, polygon,
-                          trace.get("loop_start"), trace["violation"] if isinstance(trace["violation"], dict) else {})
+    said = trace["violation"] if isinstance(trace["violation"], dict) else {}
+    loop = trace.get("loop_start")
+    want = real_violation(trace["property"], sem, oracle, start, [r["state"] for r in records], steps, polygon, loop)
+    if loop is not None and LEGACY_CYCLE_STATES in said:
+        # Written before lassos stated their own states: the explorer's component, which no run shows.
+        want = V.fair_cycle([0], len(steps) - loop, said[LEGACY_CYCLE_STATES]).detail
     d_stars = [r["d_star"] for r in records]
     if list(trace["d_star"]) != d_stars:
         k = next(i for i, (a, b) in enumerate(zip(list(trace["d_star"]) + [None] * len(d_stars), d_stars)) if a != b)
         raise ReplayError(f"d_star[{k}] is {trace['d_star'][k] if k < len(trace['d_star']) else 'missing'}, "
                           f"but the replayed state has D* = {d_stars[k]}")
-    said = trace["violation"] if isinstance(trace["violation"], dict) else {}
+    unknown = sorted(set(said) - set(want) - set(VIOLATION_NOTES))
+    if unknown:
+        raise InputError(f"violation.{unknown[0]}: not a number of a {trace['property']} violation here, "
+                         f"nor a note ({', '.join(VIOLATION_NOTES)}): replay cannot check it")
     wrong = {k: said.get(k) for k in want if said.get(k) != want[k]}
-    if wrong:  # other keys (who found it, say) are the writer's notes
+    if wrong:
         raise ReplayError(f"the trace's violation says {wrong!r}, but the replayed run shows "
                           f"{ {k: want[k] for k in wrong}!r}")
     return records
@@ -305,9 +362,38 @@ def replay(trace: dict) -> list[dict]:
 
 def _algorithm_of(trace) -> Algorithm:
     """The trace's algorithm; a decision table travels in the trace, so replay needs no file."""
+    name = str(trace["algorithm"])
+    if name.startswith(TABLE_PREFIX) != (trace.get("table") is not None):
+        raise InputError(f"a trace must carry 'table' (the decisions) exactly when its algorithm is {TABLE_PREFIX}FILE; "
+                         f"this one's is {name!r}" + ("" if trace.get("table") is None else " and it carries a table"))
     if trace.get("table") is not None:
-        return Algorithm(str(trace["algorithm"]), (), table_from_json(trace["table"], "the trace's table"))
-    return get_algorithm(trace["algorithm"], trace.get("options") or {})
+        if trace.get("options"):
+            raise InputError("a decision table has no interpretation options, but the trace lists some")
+        return Algorithm(name, (), table_from_json(trace["table"], "the trace's table"))
+    return get_algorithm(name, trace.get("options") or {})
+
+
+def _check_fields(trace) -> None:
+    """InputError for a loop_start that the property cannot have; the other ties between fields are
+    checked where replay meets them."""
+    loop = trace.get("loop_start")
+    if loop is not None and trace["property"] != "terminates":
+        raise InputError(f"loop_start is {loop}, but only a terminates trace ends in a cycle")
+    if loop is not None and not 0 <= loop < len(trace["steps"]):
+        raise InputError(f"loop_start is {loop}: a cycle starts at one of states[0..{len(trace['steps']) - 1}] "
+                         "and has at least one step")
+
+
+def _check_round(sem, oracle, round_start, round_looks, k) -> None:
+    """In FSYNC every robot the algorithm moves at the round's configuration Looks and moves."""
+    if sem.scheduler != "fsync":
+        return
+    choices = oracle.choices(tuple(sorted(positions_of(round_start))))
+    order = sorted(range(len(round_start)), key=lambda i: round_start[i][0])
+    movers = {i for j, i in enumerate(order) if any(c is not None for c in choices[j])}
+    left = sorted(i for i in movers if not round_looks.get(i))
+    if left:
+        raise ReplayError(f"step {k}: an FSYNC round ends, but robots {left} that the algorithm moves did not move")
 
 
 def _recorded(robots) -> list[dict]:
@@ -349,11 +435,8 @@ def _confirm(trace, sem, oracle, start, records, polygon, commits, round_collisi
             raise ReplayError(f"the last move changes D* from {before} to {after} over {moved} tick(s): no violation")
     elif prop == "target_invariance":
         if polygon is not None:
-            if not commits or commits[-1][2] in set(polygon):
+            if not commits or commits[-1][2] in set(polygon):  # replay has checked the polygon is the start's
                 raise ReplayError("the last Look commits to a vertex of the fixed polygon")
-            start_polys = _start_polygons(oracle, start)
-            if start_polys != [tuple(polygon)]:
-                raise ReplayError(f"the trace's polygon {polygon} is not the one the algorithm fixes at the start {start_polys}")
         else:
             if len({c[3] for c in commits}) < 2:
                 raise ReplayError("the trace does not show Looks naming two polygons")
@@ -371,8 +454,9 @@ def _confirm(trace, sem, oracle, start, records, polygon, commits, round_collisi
             if records[loop]["state"] != final:
                 raise ReplayError("the lasso's cycle does not return to its first state")
             acting = {s.robot for s in steps[loop:]}
-            for rec in records[loop:]:
-                acting |= null_lookers(oracle, rec["state"])
+            for rec in records[loop:]:  # a trace written before null Looks were written into cycles
+                if may_look(sem, rec["state"]):
+                    acting |= null_lookers(oracle, rec["state"])
             if acting != set(range(n)):
                 raise ReplayError(f"the cycle is not fair: robots {sorted(set(range(n)) - acting)} never act in it")
             if any(_goal(sem, positions_of(r["state"])) and all_idle(r["state"]) for r in records[loop:]):

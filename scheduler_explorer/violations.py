@@ -65,6 +65,14 @@ def fair_cycle(walk: list[int], cycle_steps: int, cycle_states: int) -> Violatio
         "cycle_states": cycle_states}, cycle=walk)
 
 
+def lasso(cycle_steps: int, distinct_states: int) -> Violation:
+    """A fair cycle as a trace states it: both numbers counted on the trace's own cycle, so that replay
+    recounts them (``fair_cycle``'s states are the explorer's component, which no trace shows)."""
+    return Violation("terminates", 0, None, {
+        "text": f"a fair cycle of {cycle_steps} steps through {distinct_states} distinct states never reaches a regular n-gon",
+        "cycle_distinct_states": distinct_states})
+
+
 def off_optimum(src, polygon, cost: int, d_star: int) -> Violation:
     polygon = sorted(polygon)
     return Violation("reaches_optimum", src, None, {

@@ -70,10 +70,13 @@ class Decision:
     starts: tuple[StartVerdict, ...]
 
 
-def classes_of(starts, m: int) -> dict[str, list[tuple[int, ...]]]:
+def classes_of(starts, m: int, progress=None) -> dict[str, list[tuple[int, ...]]]:
+    """The starts by class; ``progress(done, total)``, if given, after each start."""
     out: dict[str, list[tuple[int, ...]]] = {}
-    for s in starts:
+    for k, s in enumerate(starts):
         out.setdefault(classify(Ring(m, s)).subclass, []).append(s)
+        if progress is not None:
+            progress(k + 1, len(starts))
     return dict(sorted(out.items()))
 
 
@@ -101,14 +104,15 @@ def _unknown(r: Result, reason: str) -> Result:
                   reason, r.learned)
 
 
-def decide(scope: Scope, budget: Budget, progress=None, clock=time.monotonic) -> Decision:
+def decide(scope: Scope, budget: Budget, progress=None, clock=time.monotonic, classified=None) -> Decision:
     """Every class of the scope jointly, then alone every start of a class not solved jointly; on the finer
     grid every start alone (its verdicts are per start; a joint table there is costly and says no more).
-    ``progress(text)`` is told what is being decided."""
+    ``progress(text)`` is told what is being decided, ``classified(done, total)`` how far the
+    classification of the starts is."""
     results: list[Result] = []
     per_grid = []
     # scaling a start by two keeps its symmetries and its extremal robots, so its class: classify once
-    by_class = classes_of(scope.starts, scope.ticks)
+    by_class = classes_of(scope.starts, scope.ticks, classified)
     for factor in ((1, 2) if scope.finer else (1,)):
         m = scope.ticks * factor
         got: dict[tuple[int, ...], Solvability] = {}

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import pytest
 
-from model.classes import class_of
+from model.classes import classify
 from model.costs import optimal_polygons
 from model.geometry import Ring
 from model.symmetry import reflections
@@ -66,7 +66,7 @@ def explored(tmp_path_factory):
         assert rc == 1 and err == "", (name, rc, err)
         result = json.loads(stdout)
         traces = {p: json.loads(Path(info["trace"]).read_text()) for p, info in result["properties"].items() if info["trace"]}
-        out[name] = (root / name, result, traces)
+        out[name] = (Path(result["report"]).parent, result, traces)  # the run's own folder inside --out
     return out
 
 
@@ -123,7 +123,8 @@ def test_trace_data_come_from_the_model(explored):
                 ring = Ring(m, tuple(pos))
                 assert [2 * a for a, _ in d["axes"][k]] == list(reflections(ring)), (name, prop, k)
                 assert all(b - a == m / 2 for a, b in d["axes"][k])
-                assert d["classes"][k] == class_of(ring)
+                assert d["classes"][k] == classify(ring).subclass  # I1' / I1'', not I1
+                assert d["state_optimal_polygons"][k] == [list(p) for p in optimal_polygons(ring)]
                 for i, r in enumerate(state):
                     assert (d["directions"][k][i] is None) == (r["target"] is None), (name, prop, k, i)
             for k, st in enumerate(tr["steps"], 1):
@@ -139,7 +140,7 @@ def test_a_z3_witness_is_drawn_with_its_symmetry_polygon_and_assignment():
     ring = Ring(16, (0, 1, 5, 6))
     assert [2 * a for a, _ in v["axes"]] == list(reflections(ring)) and len(v["axes"]) == 1
     assert v["optimal_polygons"] == [list(p) for p in optimal_polygons(ring)]
-    assert v["polygon"] == [2, 6, 10, 14] and v["class"] == class_of(ring)
+    assert v["polygon"] == [2, 6, 10, 14] and v["class"] == classify(ring).subclass
     assert [(a["from"], a["to"], a["direction"]) for a in v["arrows"]] == [(0, 14, -1), (1, 2, 1), (5, 6, 1), (6, 10, 1)]
     assert v["facts"] == {"fractions": w["fractions"], "cost": 12, "d_star": 12}  # what the picture does not show
     assert vhtml.witness_view("x", "z3", {"detail": {}}, "", "circle") is None
@@ -434,3 +435,153 @@ def test_browser_ledger_sorts_and_filters_and_each_viewer_steps_alone(browser, n
     browser.save_screenshot(str(tmp_path / "report-top.png"))
     browser.execute_script("arguments[0].scrollIntoView()", configs[0])
     configs[0].screenshot(str(tmp_path / "witness.png"))
+
+
+# --- issue 28, item 17 (and the null Looks of item 7) ---------------------------------------------
+
+
+def test_the_ledger_marks_a_method_not_reached_as_the_text_ledger_does():
+    from types import SimpleNamespace
+
+    from proofs.enumeration import not_reached
+    from proofs.verdict import EXPLORATION, ClaimResult
+    from verify.report import _how
+
+    spec = LEDGER[0]
+    reached = ClaimResult(spec.id, EXPLORATION, 4, Verdict.HOLDS, scope="72 starts")
+    missed = ClaimResult(spec.id, EXPLORATION, 4, Verdict.UNKNOWN, reason=not_reached("interrupted"))
+    for m, marked in ((reached, False), (missed, True)):
+        row = SimpleNamespace(spec=spec, verdict=m.verdict, methods=[m], real_circle=None, counterexamples=0)
+        html = vhtml.ledger_table(SimpleNamespace(claims=[row]))
+        assert ("(not reached)" in html) == marked == ("(not reached)" in _how(row))
+
+
+@pytest.fixture(scope="module")
+def item17(tmp_path_factory):
+    """Pages of the traces item 17 is about: the issue's lasso (null Looks, I1''), an SSYNC lasso, a collision."""
+    root = tmp_path_factory.mktemp("item17")
+    argv = {"lasso": ["--ticks", "16", "0,1,2,3", "--option", "unsolvable=proceed", "--option", "i5=proceed"],
+            "ssync": ["--ticks", "16", "0,1,2,3", "--option", "unsolvable=proceed", "--option", "i5=proceed",
+                      "--scheduler", "ssync"],
+            "collision": CASES["collision"]}
+    out = {}
+    for name, args in argv.items():
+        rc, stdout, err = run("explore", *args, "--out", root / name, "--json")
+        assert rc == 1 and err == "", (name, err)
+        props = json.loads(stdout)["properties"]
+        prop = "collision_free" if name == "collision" else "terminates"
+        src = Path(props[prop]["trace"])
+        page = root / f"{name}.html"
+        rc, _, err = run("view", src, "--out", page)
+        assert rc == 0 and err == "", err
+        out[name] = (page, json.loads(src.read_text()))
+    return out
+
+
+STAGE = """
+const v = arguments[0], stage = v.querySelector('svg.stage');
+return {
+  state: +v.dataset.state, round: v.dataset.round === undefined ? null : +v.dataset.round,
+  robots: [...stage.querySelectorAll('circle.robot')].map(c => [+c.dataset.robot, +c.dataset.tick, +c.getAttribute('r')]),
+  arrows: [...stage.querySelectorAll('g.arrow')].map(a => [+a.dataset.robot, +a.dataset.from, +a.dataset.target]),
+  collisions: [...stage.querySelectorAll('circle.collision')].map(c => c.dataset.robots),
+  nulls: [...stage.querySelectorAll('circle.null-look-mark')].map(c => +c.dataset.robot),
+  now: [...stage.querySelectorAll('polygon.polygon.optimal-now')].map(p => p.dataset.vertices),
+  text: v.querySelector('.step-text').textContent,
+  dstar: [...v.querySelectorAll('text.dstar-label')].map(t => +t.dataset.value),
+};
+"""
+
+
+@browser_test
+def test_browser_draws_null_looks_state_polygons_and_subclasses(browser, item17):
+    from selenium.webdriver.common.by import By
+
+    page, trace = item17["lasso"]
+    open_page(browser, page)
+    viewer = browser.find_element(By.CSS_SELECTOR, ".trace-viewer")
+    data = page_data(page)["traces"]
+    d = next(iter(data.values()))
+    nulls = {k for k, st in enumerate(trace["steps"], 1) if st["action"] == "look" and st["target"] is None}
+    assert nulls and min(nulls) > trace["loop_start"]  # the cycle's null Looks (item 7)
+    cells = browser.execute_script("return [...arguments[0].querySelectorAll('rect.lane-cell.null-look')].map(c => +c.dataset.step)", viewer)
+    assert set(cells) == nulls
+    forward = viewer.find_element(By.CSS_SELECTOR, "button.step-forward")
+    for k in range(1, len(trace["steps"]) + 1):
+        forward.click()
+        got = browser.execute_script(STAGE, viewer)
+        assert got["state"] == k
+        assert got["nulls"] == ([trace["steps"][k - 1]["robot"]] if k in nulls else [])
+        assert got["now"] == [" ".join(map(str, p)) for p in d["state_optimal_polygons"][k]]
+        if d["classes"][k]:
+            assert f"class {d['classes'][k]} " in got["text"]
+    assert any(c in ("I1'", "I1''") for c in d["classes"]) and "I1" not in d["classes"]
+    ds = [v for v in trace["d_star"] if v is not None]
+    labels = browser.execute_script(STAGE, viewer)["dstar"]
+    assert labels[0] == min(ds) and labels[-1] == max(ds) and len(labels) > 2
+    assert labels == sorted(labels) and all(min(ds) <= v <= max(ds) for v in labels)
+    viewer.screenshot(str(Path(page).with_suffix(".png")))
+
+
+@browser_test
+def test_browser_shows_a_collision_with_both_robots_visible(browser, item17):
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.common.keys import Keys
+
+    page, trace = item17["collision"]
+    open_page(browser, page)
+    viewer = browser.find_element(By.CSS_SELECTOR, ".trace-viewer")
+    browser.find_element(By.TAG_NAME, "body").send_keys(Keys.END)
+    got = browser.execute_script(STAGE, viewer)
+    a, b = trace["violation"]["robots"]
+    final = trace["states"][-1]
+    assert final[a]["pos"] == final[b]["pos"]
+    assert got["collisions"] == [f"{min(a, b)} {max(a, b)}"]
+    shared = [(i, r) for i, t, r in got["robots"] if t == final[a]["pos"]]
+    assert sorted(i for i, _ in shared) == sorted((a, b))
+    # concentric: the later dot in the drawing is the smaller one, so neither hides the other
+    assert shared[0][1] > shared[1][1]
+    assert "a collision" in got["text"]
+    viewer.screenshot(str(Path(page).with_suffix(".png")))
+
+
+@browser_test
+def test_browser_steps_an_ssync_trace_a_round_at_a_time(browser, item17):
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.common.keys import Keys
+
+    page, trace = item17["ssync"]
+    open_page(browser, page)
+    viewer = browser.find_element(By.CSS_SELECTOR, ".trace-viewer")
+    steps, K = trace["steps"], len(trace["steps"])
+    rounds = [k for k in range(1, K) if steps[k]["action"] == "look" and steps[k - 1]["action"] != "look"] + [K]
+    assert len(rounds) < K  # rounds of several steps
+    body = browser.find_element(By.TAG_NAME, "body")
+    prev = 0
+    for j, k in enumerate(rounds, 1):
+        body.send_keys(Keys.ARROW_RIGHT)
+        got = browser.execute_script(STAGE, viewer)
+        assert (got["state"], got["round"]) == (k, j)
+        looks = [st for st in steps[prev:k] if st["action"] == "look"]
+        want = sorted((st["robot"], trace["states"][prev][st["robot"]]["pos"], st["target"]) for st in looks if st["target"] is not None)
+        assert sorted(map(tuple, got["arrows"])) == want
+        assert sorted(got["nulls"]) == sorted(st["robot"] for st in looks if st["target"] is None)
+        assert sorted((i, t) for i, t, _ in got["robots"]) == [(i, r["pos"]) for i, r in enumerate(trace["states"][k])]
+        assert got["text"].startswith(f"round {j}: ")
+        prev = k
+    body.send_keys(Keys.ARROW_LEFT)
+    assert browser.execute_script(STAGE, viewer)["state"] == rounds[-2]
+    cell = viewer.find_element(By.CSS_SELECTOR, f'rect.lane-cell[data-step="{rounds[0] + 1}"]')
+    cell.click()  # a step of the second round shows that round
+    assert browser.execute_script(STAGE, viewer)["state"] == rounds[1]
+    viewer.screenshot(str(Path(page).with_suffix(".png")))
+
+
+@browser_test
+def test_browser_witness_tables_show_values_not_json(browser, n4):
+    from selenium.webdriver.common.by import By
+
+    d, _ = n4
+    open_page(browser, d / "report.html")
+    cells = [td.get_attribute("textContent") for td in browser.find_elements(By.CSS_SELECTOR, "table.facts td:nth-child(2)")]
+    assert cells and not [c for c in cells if '"' in c or "{" in c]

@@ -240,3 +240,72 @@ def test_model_runs_as_its_header_says(tmp_path):
     assert rep.stored <= 348 and rep.errors == 1  # stops at the first violation
     out = subprocess.run(["./pan", "-m100000", "-c0"], cwd=tmp_path, capture_output=True, text=True).stdout
     assert parse_pan(out).stored == 348
+
+
+@needs_spin
+@pytest.mark.skipif(not os.path.isdir("/proc/self"), reason="needs Linux's /proc, a folder no one can create files in")
+@pytest.mark.parametrize("keep", ["/proc/k", "/proc"])
+def test_a_keep_folder_that_cannot_be_written_is_bad_input(keep):
+    """Exit 1 means "SPIN disagrees": a --keep folder that cannot hold files is exit 2 and one line."""
+    out, err = io.StringIO(), io.StringIO()
+    code = main(["crosscheck", "--ticks", "16", "0,1,3,5", "--keep", keep], out, err)
+    assert code == 2 and out.getvalue() == ""
+    assert len(err.getvalue().splitlines()) == 1 and "Traceback" not in err.getvalue()
+    assert err.getvalue().startswith("verify crosscheck: ") and keep in err.getvalue()
+
+
+@needs_spin
+def test_one_table_piece_is_within_what_spin_parses(tmp_path):
+    """TABLE_PIECE values in one initialiser parse; SPIN's parser fails well below 10 x that (issue 28, item 12)."""
+    from scheduler_explorer.promela import TABLE_PIECE, _array
+
+    def parses(count):
+        (tmp_path / "m.pml").write_text(_array("a", [k % 200 for k in range(count)]) + "\nactive proctype p() { byte x; x = a[1] }\n")
+        return subprocess.run(["spin", "-a", "m.pml"], cwd=tmp_path, capture_output=True).returncode == 0
+
+    assert parses(TABLE_PIECE)
+    assert not parses(10 * TABLE_PIECE)  # the limit this guards against is real
+
+
+@needs_spin
+@pytest.mark.parametrize("scheduler", ["async", "ssync", "fsync"])
+def test_tables_split_into_pieces_give_the_same_search(monkeypatch, scheduler):
+    """Every table read through its pieces: the same states, transitions, verdicts and replayed trails."""
+    import scheduler_explorer.promela as promela
+
+    whole = build_model(16, (0, 1, 3, 5), _settings(scheduler=scheduler))
+    monkeypatch.setattr(promela, "TABLE_PIECE", 7)
+    split = build_model(16, (0, 1, 3, 5), _settings(scheduler=scheduler))
+    for name in ("binom", "ranks", "chT", "chD", "dstar", "goal", "optimal", "allowed"):
+        assert f"{name}_1[" in split.text and f"#define {name}_at(x)" in split.text
+    assert "chT[idx]" not in split.text and "ranks[mid]" not in split.text and "chT[idx]" in whole.text
+    a, b = crosscheck(whole), crosscheck(split)
+    assert a.agree and b.agree, (a.mismatches, b.mismatches)
+    assert (a.spin.states, a.spin.transitions, a.rows, a.replays) == (b.spin.states, b.spin.transitions, b.rows, b.replays)
+    assert b.replays and set(b.replays.values()) == {"ok"}
+
+
+@needs_spin
+@pytest.mark.slow
+def test_the_issue_model_too_big_for_one_initialiser_agrees():
+    """verify crosscheck --ticks 30 0,1,2,3,4: 16,820 decisions, once "spin -a failed: memory exhausted"."""
+    out, err = io.StringIO(), io.StringIO()
+    assert main(["crosscheck", "--ticks", "30", "0,1,2,3,4"], out, err) == 0, out.getvalue() + err.getvalue()
+    assert "SPIN 57600 stored, explorer 57600" in out.getvalue() and "SPIN and the explorer agree" in out.getvalue()
+
+
+@needs_spin
+def test_spin_failing_on_a_model_is_no_disagreement(monkeypatch):
+    """A model SPIN cannot check is exit 2 (no comparison made), never exit 1 ("SPIN disagrees")."""
+    import scheduler_explorer.promela as promela
+
+    real = promela.build_model
+    monkeypatch.setattr("verify.cmd_crosscheck.build_model", lambda *a, **k: _broken(real(*a, **k)))
+    out, err = io.StringIO(), io.StringIO()
+    assert main(["crosscheck", "--ticks", "16", "0,1,3,5"], out, err) == 2
+    assert "SPIN failed on the exported model (no comparison made)" in err.getvalue() and out.getvalue() == ""
+
+
+def _broken(model):
+    model.text = model.text.replace("active proctype adversary()", "active proctype adversary(")
+    return model

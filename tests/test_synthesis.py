@@ -147,7 +147,7 @@ def test_cli_solvable_table_is_reverified_by_explore(tmp_path):
                          "--out", str(tmp_path / "traces")])
     got = json.loads(out)["properties"]
     # target_invariance is not asked of a synthesised table (synthesis.cegar): it fixes no polygon at the start
-    assert all(got[p]["verdict"] == "holds" for p in ("collision_free", "min_sum", "terminates", "reaches_optimum")), got
+    assert all(got[p]["verdict"] == "HOLDS" for p in ("collision_free", "min_sum", "terminates", "reaches_optimum")), got
 
 
 def test_cli_unsolvable_certificate_rechecks(tmp_path):
@@ -176,7 +176,9 @@ def test_cli_unsolvable_certificate_rechecks(tmp_path):
 def test_cli_bad_input_is_one_line_and_exit_2(argv, says, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     code, out, err = _run(argv)
-    assert code == 2 and says in err and len(err.strip().splitlines()) == 1
+    # progress lines may come first where the error needs the starts classified ("no start is in scope")
+    errors = [ln for ln in err.strip().splitlines() if not ln.startswith("synthesize: ")]
+    assert code == 2 and says in err and len(errors) == 1 and errors[0].startswith("verify ")
 
 
 @pytest.fixture(scope="module")
@@ -215,7 +217,7 @@ def test_n4_every_found_table_is_reverified_by_check(n4, tmp_path):
         by_start = {tuple(s["positions"]): s["verdicts"] for s in report["starts"] if s["domain"] == "circle"}
         for start in r["starts"]:
             got = by_start[tuple(start)]
-            assert all(got[p] == "holds" for p in ("collision_free", "min_sum", "terminates", "reaches_optimum")), \
+            assert all(got[p] == "HOLDS" for p in ("collision_free", "min_sum", "terminates", "reaches_optimum")), \
                 (r["scope"], start, got)
 
 
@@ -272,3 +274,57 @@ def test_check_with_solvability_writes_its_rows_section_and_files(tmp_path):
     assert "## Solvability by any algorithm" in md and "tables/m12-class-I2.json" in md
     doc = json.loads((tmp_path / "synthesis" / "synthesis.json").read_text())
     assert all((tmp_path / "synthesis" / r["table"]).is_file() for r in doc["results"])
+
+
+@pytest.mark.parametrize("n, starts", [("12", "725,782,644 starts"), ("30", "about 7.1e25 starts"),
+                                       ("9", "1,308,742 starts")])
+def test_cli_refuses_too_many_starts_up_front_as_check_does(n, starts, tmp_path, monkeypatch):
+    """Issue 28, item 13: the estimate of ``verify check`` (more than MAX_STARTS starts), before any start is listed."""
+    import verify.cmd_synthesize as cmd
+
+    def never(*a, **k):
+        raise AssertionError("the starts were enumerated before the guard")
+
+    monkeypatch.setattr(cmd, "starts_for", never)
+    monkeypatch.chdir(tmp_path)
+    code, out, err = _run(["synthesize", "--n", n])
+    assert code == 2 and out == "" and len(err.strip().splitlines()) == 1
+    assert f"is too big to synthesize: {starts}" in err and "more than 1,000,000 starts" in err and "--force" in err
+    _, _, check_err = _run(["check", "--n", n, "--no-proofs"])
+    assert "more than 1,000,000 starts" in check_err  # the same limit
+
+
+def test_cli_given_starts_are_counted_not_the_grid(tmp_path):
+    """n = 12 is refused for its 725 million starts, not for one start given by --starts."""
+    import argparse
+
+    from verify.cmd_synthesize import estimate, refuse_if_too_big
+
+    args = argparse.Namespace(no_finer=True, timeout=1.0)
+    refuse_if_too_big(estimate(12, 48, 1), 12, 48, args)  # no InputError
+    with pytest.raises(Exception, match="725,782,644 starts"):
+        refuse_if_too_big(estimate(12, 48, None), 12, 48, args)
+
+
+def test_cli_progress_lines_say_what_is_decided(tmp_path):
+    code, _, err = _run(["synthesize", "--n", "3", "--no-finer", "--timeout", "30", "--out", str(tmp_path)])
+    lines = err.splitlines()
+    assert code == 0 and lines and all(ln.startswith("synthesize: ") for ln in lines), err
+    assert "n = 3 on 12 ticks: 12 start(s) to enumerate" in lines[0]
+    assert any("classified 12/12 starts" in ln for ln in lines)
+    assert any("jointly" in ln for ln in lines)
+    code, _, err = _run(["synthesize", "--n", "3", "--no-finer", "--timeout", "30", "--out", str(tmp_path), "--quiet"])
+    assert code == 0 and err == ""
+
+
+def test_the_classification_line_comes_every_few_seconds():
+    from verify.cmd_synthesize import CLASSIFIED_EVERY, Notes
+
+    now = [0.0]
+    err = io.StringIO()
+    notes = Notes(err, clock=lambda: now[0])
+    for k in range(1, 101):
+        now[0] = k * CLASSIFIED_EVERY / 10
+        notes.classified(k, 100)
+    lines = err.getvalue().splitlines()
+    assert [ln.split(": ", 2)[2] for ln in lines] == [f"classified {k}/100 starts" for k in range(10, 101, 10)]

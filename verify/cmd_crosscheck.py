@@ -8,7 +8,9 @@ deadlock states, and the verdicts of collision_free, min_sum,
 target_invariance, reaches_optimum and the deadlock part of terminates.
 SPIN's trail of every violated property is translated into a trace and
 replayed.  Exit 0 when everything agrees, 1 when something does not, 2 for
-bad input or a missing spin/gcc.
+bad input, a missing spin/gcc, or when SPIN cannot check the model at all
+(a model too large for its parser, a tool that fails): no comparison was
+made, so that is never reported as a disagreement.
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ from scheduler_explorer.explorer import DEFAULT_MAX_STATES
 from scheduler_explorer.promela import DEADLOCK, build_model, default_command
 from scheduler_explorer.spin import SpinError, crosscheck, require_tools
 from verify.args import add_start_arguments, positive_int, start_from_args
-from verify.common import add_semantics_arguments, check_output_dir, settings_from_args, trace_filename, write_json
+from verify.common import add_semantics_arguments, cannot_write, check_output_dir, settings_from_args, trace_filename, write_json
 from verify.jsonout import dumps
 
 
@@ -31,7 +33,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
         description="Exports the start as a Promela model, runs SPIN exhaustively and compares its stored states, "
                     "transitions, deadlocks and verdicts with the explorer's (without symmetry reduction). "
                     "SPIN's counterexample trails are translated into traces and replayed. Exit 0 when SPIN and "
-                    "the explorer agree, 1 when they do not, 2 for bad input or when spin or gcc is missing.",
+                    "the explorer agree, 1 when they do not, 2 for bad input, when spin or gcc is missing or when SPIN "
+                    "cannot check the model (no comparison made).",
         epilog="example: verify crosscheck --ticks 16 0,1,3,5")
     add_start_arguments(p)
     add_semantics_arguments(p)
@@ -54,12 +57,17 @@ def run(args, out, err) -> int:
     for path, option in ((args.out, "--out"), (args.keep, "--keep")):
         if path is not None:
             check_output_dir(path, option)
+    if args.keep is not None:  # before the exploration: a folder that cannot be made fails in a second
+        try:
+            os.makedirs(args.keep, exist_ok=True)
+        except OSError as e:
+            raise cannot_write(args.keep, e) from None
     model = build_model(ticks, start.positions, settings, command=default_command(ticks, start.positions, settings))
     try:
         c = crosscheck(model, keep=args.keep, trails=not args.no_trails, optimize=f"-O{args.optimize}")
     except SpinError as e:
-        print(f"verify crosscheck: SPIN failed on the exported model: {e}", file=err)
-        return 1
+        print(f"verify crosscheck: SPIN failed on the exported model (no comparison made): {e}", file=err)
+        return 2
     e, r = model.exploration, c.spin
     files = {}
     if args.out:

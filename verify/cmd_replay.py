@@ -10,6 +10,9 @@ from scheduler_explorer.trace import ReplayError, replay, state_dicts
 from verify.common import check_output_file, load_json, write_json
 from verify.itf import itf_trace
 
+# What a trace that passed the format check can still trip on when it is replayed or drawn: the file's fault.
+MALFORMED = (KeyError, TypeError, ValueError, IndexError, AttributeError)
+
 
 def add_parser(sub) -> argparse.ArgumentParser:
     p = sub.add_parser(
@@ -83,8 +86,7 @@ def check_robot_numbers(trace) -> None:
 
 
 def replayed_trace(trace: dict, records: list[dict]) -> dict:
-    """``trace`` with the states and D* that replay computed: replay compares neither the start state
-    nor D* with the file's, and the state after a collision is not compared either."""
+    """``trace`` with the states and D* that replay computed (equal to the file's, which replay compares)."""
     return trace | {"states": [state_dicts(r["state"]) for r in records], "d_star": [r["d_star"] for r in records]}
 
 
@@ -100,8 +102,7 @@ def run(args, out, err) -> int:
         return 1
     except InputError:
         raise
-    except (KeyError, TypeError, ValueError, IndexError, AttributeError) as e:
-        # What the format check let through and the re-execution tripped on: still the file's fault.
+    except MALFORMED as e:
         raise InputError(f"malformed trace: {type(e).__name__}: {e}") from None
     m = int(trace["ticks"])
     if not args.quiet:

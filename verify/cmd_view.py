@@ -6,8 +6,8 @@ import argparse
 import os
 
 from model.errors import InputError
-from scheduler_explorer.trace import validate_trace_shape
-from verify.cmd_replay import check_robot_numbers
+from scheduler_explorer.trace import ReplayError, replay, validate_trace_shape
+from verify.cmd_replay import MALFORMED, check_robot_numbers
 from verify.common import cannot_write, check_output_file, load_json
 from verify.html import trace_html
 
@@ -17,7 +17,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
         "view", help="write an HTML page that steps through a counterexample trace",
         description="Writes one self-contained HTML file (no network needed) with an interactive viewer of a "
                     "minsum-verify/trace@1 trace: the circle or segment at every state, step by step, per-robot "
-                    "lanes, D* per state and the violation. It draws the trace; verify replay checks it.",
+                    "lanes, D* per state and the violation. It draws the trace as the file gives it, and warns on stderr "
+                    "when the trace does not replay (verify replay says why).",
         epilog="example: verify view verify-report/counterexamples/circle-m16-0_1_4_6-terminates.json")
     p.add_argument("trace", help="trace JSON file")
     p.add_argument("--out", metavar="FILE.html", help="page to write (default: the trace's file name with .html)")
@@ -50,9 +51,24 @@ def run(args, out, err) -> int:
         text = trace_html(trace, os.path.basename(args.trace))
     except InputError:
         raise
-    except (KeyError, TypeError, ValueError, IndexError, AttributeError) as e:
+    except MALFORMED as e:
         # What the format check let through and drawing tripped on: still the file's fault.
         raise InputError(f"malformed trace: {type(e).__name__}: {e}") from None
     write_page(page, text)
+    problem = replay_problem(trace)
+    if problem is not None:  # still drawn: a trace that does not reproduce is worth looking at
+        print(f"verify view: warning: the trace does not replay (verify replay says so too), the page shows it as "
+              f"written: {problem}", file=err)
     print(f"wrote {page}", file=out)
     return 0
+
+
+def replay_problem(trace: dict) -> str | None:
+    """Why ``trace`` does not replay, or None when it does."""
+    try:
+        replay(trace)
+    except (ReplayError, InputError) as e:
+        return str(e)
+    except MALFORMED as e:
+        return f"malformed trace: {type(e).__name__}: {e}"
+    return None

@@ -15,8 +15,9 @@ File format ``minsum-verify/algorithm-table@1`` (JSON)::
 
 ``view`` is sorted with the robot itself at 0; ``target`` and ``direction`` are
 in the same frame (+1 the frame's clockwise); ``polygon`` (optional, in the
-frame) is the polygon the move heads for, reported by ``target_invariance``;
-without it, the regular n-gon through ``target``.
+frame) is the polygon the move heads for, reported by ``target_invariance``:
+a regular n-gon on the ticks (n must divide ``ticks``); without it, the
+regular n-gon through ``target``.
 """
 
 from __future__ import annotations
@@ -71,6 +72,8 @@ def table_from_json(data, where: str = "the table") -> DecisionTable:
     m, n = data.get("ticks"), data.get("n")
     if not isinstance(m, int) or not isinstance(n, int) or n < 2 or m < n:
         raise InputError(f"{where}: 'ticks' and 'n' must be integers with ticks >= n >= 2")
+    if m % n:
+        raise InputError(f"{where}: n = {n} does not divide ticks = {m}, so no regular n-gon lies on the ticks")
     entries = {}
     for k, e in enumerate(data.get("entries", [])):
         try:
@@ -83,6 +86,9 @@ def table_from_json(data, where: str = "the table") -> DecisionTable:
             raise InputError(f"{where}: entry {k}: the view must be {n} distinct sorted ticks in [0, {m}) starting at 0")
         if not 0 < target < m or direction not in (1, -1):
             raise InputError(f"{where}: entry {k}: target must be in 1..{m - 1} and direction 1 or -1")
+        if poly is not None and (len(poly) != n or not 0 <= poly[0] < m // n or poly != regular_polygon(poly[0], n, m)):
+            raise InputError(f"{where}: entry {k}: the polygon {list(poly)} is not a regular {n}-gon on {m} ticks"
+                             f" ({n} ticks in [0, {m}) spaced {m // n} apart)")
         if view in entries:
             raise InputError(f"{where}: entry {k}: the view {list(view)} is listed twice")
         entries[view] = Decision(target, direction, poly if poly is not None else regular_polygon(target, n, m), "table")
@@ -90,11 +96,15 @@ def table_from_json(data, where: str = "the table") -> DecisionTable:
 
 
 def load_table(path: str) -> DecisionTable:
+    if not path:  # Path("") is the current directory, which would be reported as "Is a directory: '.'"
+        raise InputError(f"'{PREFIX}' needs a file: {PREFIX}FILE")
     p = Path(path)
     try:
         data = json.loads(p.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise InputError(f"no decision table at {path}") from None
+    except IsADirectoryError:
+        raise InputError(f"{path} is a directory, not a decision table file") from None
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
         raise InputError(f"cannot read the decision table {path}: {e}") from None
     return table_from_json(data, path)

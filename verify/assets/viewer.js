@@ -8,7 +8,11 @@
  *
  * Elements carry data attributes for tests and readers: robots data-robot and data-tick, committed
  * moves data-robot, data-target and data-direction, lane cells data-step, data-robot and data-action,
- * D* points data-state and data-value; a viewer's root has data-state (the state shown).
+ * D* points data-state and data-value, a collision mark data-tick and data-robots, a null Look's mark
+ * data-robot; a viewer's root has data-state (the state shown) and, in SSYNC and FSYNC, data-round.
+ *
+ * SSYNC and FSYNC traces are shown a round at a time: the stops of the controls are the states between
+ * rounds, and a round's Looks are drawn as arrows from where its robots stood when they looked.
  */
 (function () {
   "use strict";
@@ -65,6 +69,16 @@
   }
 
   function fmtList(xs) { return "[" + xs.map(String).join(", ") + "]"; }
+
+  // A value of the data in words: strings as they are (I3, not "I3"), lists in brackets, objects as key: value.
+  function fmtValue(v) {
+    if (v === null || v === undefined) return "";
+    if (Array.isArray(v)) return "[" + v.map(fmtValue).join(", ") + "]";
+    if (typeof v === "object") {
+      return Object.keys(v).map(function (k) { return k + ": " + fmtValue(v[k]); }).join("; ");
+    }
+    return String(v);
+  }
 
   // --- stages: the circle and the segment -------------------------------------------------------
 
@@ -173,20 +187,42 @@
     return [[x, y], [bx + px, by + py], [bx - px, by - py]].map(function (c) { return r2(c[0]) + "," + r2(c[1]); }).join(" ");
   }
 
+  // The robots that acted: one robot index, or a list of them (a synchronous round).
+  function actedSet(acted) { return Array.isArray(acted) ? acted : acted >= 0 ? [acted] : []; }
+
+  // Robots sharing a point (a collision) are drawn as concentric dots, the first the largest, so that
+  // none hides another, inside a collision ring.
+  function robotRadius(i, members, acted) {
+    var k = members.indexOf(i), base = acted.indexOf(i) >= 0 ? 8 : 7;
+    return members.length > 1 ? base - 1 + 6 * (members.length - 1 - k) : base;
+  }
+
   // Robots, and one label per occupied point ("r0,r3" when two share it).
   CircleStage.prototype.robots = function (positions, acted) {
     var self = this, groups = {};
+    acted = actedSet(acted);
     positions.forEach(function (p, i) { (groups[String(p)] = groups[String(p)] || []).push(i); });
-    var order = positions.map(function (_, i) { return i; }).sort(function (a, b) { return (a === acted) - (b === acted); });
+    Object.keys(groups).forEach(function (key) {
+      var members = groups[key];
+      if (members.length < 2) return;
+      var c = self.point(positions[members[0]], self.R);
+      svgEl("circle", {"class": "collision", "data-tick": key, "data-robots": members.join(" "), cx: r2(c[0]), cy: r2(c[1]),
+                       r: 8 + 6 * members.length}, self.layer);
+    });
+    var order = positions.map(function (_, i) { return i; }).sort(function (a, b) {
+      var ga = groups[String(positions[a])], gb = groups[String(positions[b])];
+      return robotRadius(b, gb, acted) - robotRadius(a, ga, acted) || (acted.indexOf(a) >= 0) - (acted.indexOf(b) >= 0);
+    });
     order.forEach(function (i) {
-      var c = self.point(positions[i], self.R);
-      svgEl("circle", {"class": "robot" + (i === acted ? " acted" : ""), "data-robot": i, "data-tick": positions[i],
-                       cx: r2(c[0]), cy: r2(c[1]), r: i === acted ? 8 : 7, fill: robotColor(i)}, self.layer);
+      var c = self.point(positions[i], self.R), on = acted.indexOf(i) >= 0;
+      svgEl("circle", {"class": "robot" + (on ? " acted" : ""), "data-robot": i, "data-tick": positions[i],
+                       cx: r2(c[0]), cy: r2(c[1]), r: robotRadius(i, groups[String(positions[i])], acted),
+                       fill: robotColor(i)}, self.layer);
     });
     Object.keys(groups).forEach(function (key) {
       var members = groups[key], a = self.angle(positions[members[0]]), sa = Math.sin(a);
       var anchor = sa > 0.35 ? "start" : sa < -0.35 ? "end" : "middle";
-      var c = self.point(positions[members[0]], self.R + 20);
+      var c = self.point(positions[members[0]], self.R + 20 + (members.length > 1 ? 6 * members.length : 0));
       var label = svgEl("text", {"class": "robot-label", x: r2(c[0]), y: r2(c[1] + 4.3), "text-anchor": anchor,
                                  "data-robots": members.join(" ")}, self.layer);
       members.forEach(function (i, k) {
@@ -258,10 +294,21 @@
 
   SegmentStage.prototype.robots = function (positions, acted) {
     var self = this, groups = {};
+    acted = actedSet(acted);
     positions.forEach(function (p, i) { (groups[String(p)] = groups[String(p)] || []).push(i); });
-    positions.forEach(function (p, i) {
-      svgEl("circle", {"class": "robot" + (i === acted ? " acted" : ""), "data-robot": i, "data-tick": p,
-                       cx: r2(self.x(p)), cy: self.y, r: i === acted ? 8 : 7, fill: robotColor(i)}, self.layer);
+    Object.keys(groups).forEach(function (key) {
+      var members = groups[key];
+      if (members.length < 2) return;
+      svgEl("circle", {"class": "collision", "data-tick": key, "data-robots": members.join(" "),
+                       cx: r2(self.x(positions[members[0]])), cy: self.y, r: 8 + 6 * members.length}, self.layer);
+    });
+    var order = positions.map(function (_, i) { return i; }).sort(function (a, b) {
+      return robotRadius(b, groups[String(positions[b])], acted) - robotRadius(a, groups[String(positions[a])], acted);
+    });
+    order.forEach(function (i) {
+      var p = positions[i];
+      svgEl("circle", {"class": "robot" + (acted.indexOf(i) >= 0 ? " acted" : ""), "data-robot": i, "data-tick": p,
+                       cx: r2(self.x(p)), cy: self.y, r: robotRadius(i, groups[String(p)], acted), fill: robotColor(i)}, self.layer);
     });
     Object.keys(groups).forEach(function (key, k) {
       var members = groups[key], x = self.x(positions[members[0]]);
@@ -269,6 +316,16 @@
                                  "data-robots": members.join(" ")}, self.layer);
       members.forEach(function (i, j) { svgEl("tspan", {fill: robotColor(i)}, label, (j ? "," : "") + "r" + i); });
     });
+  };
+
+  // A null Look: a ring around the robot that looked and stays where it is.
+  CircleStage.prototype.nullLook = function (robot, p) {
+    var c = this.point(p, this.R);
+    svgEl("circle", {"class": "null-look-mark", "data-robot": robot, cx: r2(c[0]), cy: r2(c[1]), r: 13}, this.layer);
+  };
+
+  SegmentStage.prototype.nullLook = function (robot, p) {
+    svgEl("circle", {"class": "null-look-mark", "data-robot": robot, cx: r2(this.x(p)), cy: this.y, r: 13}, this.layer);
   };
 
   function makeStage(parent, domain, m) {
@@ -285,9 +342,40 @@
   var viewers = [];
   var activeViewer = null;
 
+  // The states the controls stop at: every state, or in SSYNC and FSYNC the states between rounds (a
+  // round's Looks come first, so a Look after a move or a stop starts the next round).
+  function roundStops(tr) {
+    var K = tr.steps.length, out = [0];
+    for (var k = 1; k <= K; k++) {
+      if (tr.scheduler === "async" || k === K || (tr.steps[k].action === "look" && tr.steps[k - 1].action !== "look")) out.push(k);
+    }
+    return out;
+  }
+
+  // A synchronous round in words: its Looks, each robot's moves as one, its stops.
+  function roundText(tr, narration, from, to) {
+    var parts = [], moved = {}, order = [];
+    for (var k = from; k < to; k++) {
+      var st = tr.steps[k];
+      if (st.action === "move") {
+        if (!moved[st.robot]) { moved[st.robot] = []; order.push(st.robot); }
+        moved[st.robot].push(st.to);
+      } else {
+        parts.push((narration[k + 1] || "").replace(/^\d+\. /, ""));
+      }
+    }
+    order.forEach(function (r) {
+      var ts = moved[r];
+      parts.push("r" + r + " moves " + ts.length + " tick" + (ts.length === 1 ? "" : "s") + " to " + ts[ts.length - 1]);
+    });
+    return parts.join("; ");
+  }
+
   function TraceViewer(root, view) {
     var T = DATA.traces[view.trace], tr = T.trace, self = this;
     this.root = root; this.T = T; this.tr = tr; this.K = tr.steps.length; this.k = 0;
+    this.sync = tr.scheduler !== "async";
+    this.stops = roundStops(tr);
     root.setAttribute("data-trace", view.trace);
     root.setAttribute("data-steps", this.K);
     htmlEl("h4", {}, root, view.title);
@@ -309,11 +397,12 @@
       return b;
     }
     button("step-first", "|\u25C0", "first state (Home)", function () { return 0; });
-    button("step-back", "\u25C0", "back one step (left arrow)", function () { return self.k - 1; });
-    this.slider = htmlEl("input", {type: "range", "class": "step-slider", min: 0, max: this.K, step: 1, value: 0,
-                                   "aria-label": "state"}, controls);
-    this.slider.addEventListener("input", function () { self.show(Number(self.slider.value)); });
-    button("step-forward", "\u25B6", "forward one step (right arrow)", function () { return self.k + 1; });
+    var unit = this.sync ? "round" : "step";
+    button("step-back", "\u25C0", "back one " + unit + " (left arrow)", function () { return self.stepped(-1); });
+    this.slider = htmlEl("input", {type: "range", "class": "step-slider", min: 0, max: this.stops.length - 1, step: 1,
+                                   value: 0, "aria-label": this.sync ? "round" : "state"}, controls);
+    this.slider.addEventListener("input", function () { self.show(self.stops[Number(self.slider.value)]); });
+    button("step-forward", "\u25B6", "forward one " + unit + " (right arrow)", function () { return self.stepped(1); });
     button("step-last", "\u25B6|", "last state (End)", function () { return self.K; });
     this.label = htmlEl("span", {"class": "step-label"}, controls);
     htmlEl("span", {"class": "hint"}, controls, "\u2190 \u2192 Home End");
@@ -331,11 +420,20 @@
     htmlEl("p", {"class": "violation"}, root,
            "violation of " + tr.property + (tr.loop_start === null ? " at the last state" : " (the cycle)") + ": " +
            ((tr.violation && tr.violation.text) || ""));
-    var items = [["lg-acted", "the robot that acted in the step"], ["lg-move", "committed move (arrow to its destination)"]];
+    var items = [["lg-acted", this.sync ? "the robots that acted in the round" : "the robot that acted in the step"],
+                 ["lg-move", this.sync ? "the round's moves (arrow from where a robot looked to its destination)"
+                                       : "committed move (arrow to its destination)"]];
+    if (tr.steps.some(function (st) { return st.action === "look" && st.target === null; })) {
+      items.push(["lg-null-look", "a null Look: the robot looks and stays"]);
+    }
+    if (tr.states.some(function (st) { var ps = st.map(function (r) { return r.pos; }); return new Set(ps).size < ps.length; })) {
+      items.push(["lg-collision", "a collision: robots on one point, drawn inside one another"]);
+    }
     if (tr.domain !== "circle") items.push(["lg-fixed", "targets of Result r-1"]);
     else {
       items.push(["lg-fixed", tr.polygon ? "polygon fixed at the start" : "no polygon fixed at the start (its Looks name several)"]);
-      items.push(["lg-optimal", "optimal polygons of the start"], ["lg-axis", "lines of symmetry of the state"]);
+      items.push(["lg-optimal", "optimal polygons of the start"], ["lg-optimal-now", "optimal polygons of the state"],
+                 ["lg-axis", "lines of symmetry of the state"]);
     }
     if (tr.loop_start !== null) items.push(["lg-loop", "the lasso's cycle"]);
     legend(root, items);
@@ -396,8 +494,17 @@
     if (vals.length) {
       var lo = Math.min.apply(null, vals), hi = Math.max.apply(null, vals);
       var yOf = function (v) { return hi === lo ? plotTop + plotH / 2 : plotTop + plotH - (v - lo) / (hi - lo) * plotH; };
-      svgEl("text", {"class": "plot-label", x: left - 6, y: r2(yOf(hi)) + 3, "text-anchor": "end"}, plot, String(hi));
-      if (hi !== lo) svgEl("text", {"class": "plot-label", x: left - 6, y: r2(yOf(lo)) + 3, "text-anchor": "end"}, plot, String(lo));
+      // lo, hi and the round values between them, a label at least 12 px from the next
+      var labels = [lo], every = hi > lo ? niceStep(hi - lo, 4) : 1;
+      for (var v0 = Math.ceil(lo / every) * every; v0 < hi; v0 += every) {
+        if (v0 > lo && yOf(lo) - yOf(v0) >= 12 && yOf(v0) - yOf(hi) >= 12) labels.push(v0);
+      }
+      if (hi !== lo) labels.push(hi);
+      labels.forEach(function (v1) {
+        svgEl("line", {"class": "plot-grid", x1: left, x2: x(K), y1: r2(yOf(v1)), y2: r2(yOf(v1))}, plot);
+        svgEl("text", {"class": "plot-label dstar-label", x: left - 6, y: r2(yOf(v1)) + 3, "text-anchor": "end",
+                       "data-value": v1}, plot, String(v1));
+      });
       var run = [];
       var flush = function () {
         if (run.length > 1) svgEl("polyline", {"class": "dstar-line", points: run.join(" ")}, plot);
@@ -424,36 +531,68 @@
     this.cursor = svgEl("line", {"class": "cursor", y1: top - 4, y2: plotTop + plotH}, s);
   };
 
+  // The index in this.stops of the first stop at or after state k.
+  TraceViewer.prototype.stopOf = function (k) {
+    for (var j = 0; j < this.stops.length; j++) if (this.stops[j] >= k) return j;
+    return this.stops.length - 1;
+  };
+
+  // The state d stops away from the one shown (d = 1: forward, -1: back), within the trace.
+  TraceViewer.prototype.stepped = function (d) {
+    var j = Math.max(0, Math.min(this.stops.length - 1, this.stopOf(this.k) + d));
+    return this.stops[j];
+  };
+
   TraceViewer.prototype.show = function (k) {
     var tr = this.tr, T = this.T, K = this.K;
     k = Math.max(0, Math.min(K, Math.round(Number(k)) || 0));
+    var j = this.stopOf(k);
+    k = this.stops[j];
+    var prev = j ? this.stops[j - 1] : k;  // the shown step or round is steps[prev .. k - 1]
     this.k = k;
     this.root.setAttribute("data-state", k);
+    if (this.sync) this.root.setAttribute("data-round", j);
     this.root.classList.toggle("at-end", k === K);
-    this.slider.value = k;
+    this.slider.value = j;
     var inLoop = tr.loop_start !== null && k >= tr.loop_start;
-    this.label.textContent = "state " + k + " of " + K;
+    this.label.textContent = this.sync ? "round " + j + " of " + (this.stops.length - 1) + " (state " + k + " of " + K + ")"
+                                       : "state " + k + " of " + K;
 
     var state = tr.states[k], positions = state.map(function (r) { return r.pos; });
-    var step = k ? tr.steps[k - 1] : null, acted = step ? step.robot : -1;
-    var stage = this.stage;
+    var steps = tr.steps.slice(prev, k), stage = this.stage;
+    var acted = [];
+    steps.forEach(function (st) { if (acted.indexOf(st.robot) < 0) acted.push(st.robot); });
     stage.clear();
+    if (T.state_optimal_polygons) T.state_optimal_polygons[k].forEach(function (p) { stage.polygon(p, "optimal-now", stage.layer); });
     if (T.axes) T.axes[k].forEach(function (a) { stage.axis(a); });
     var dirs = T.directions[k], moves = [];
-    state.forEach(function (r, i) {
-      if (r.target !== null) moves.push({robot: i, from: r.pos, to: r.target, direction: dirs[i]});
-    });
+    if (this.sync) {  // the round's Looks, from where each robot looked (between rounds nobody is committed)
+      steps.forEach(function (st) {
+        if (st.action === "look" && st.target !== null) {
+          moves.push({robot: st.robot, from: tr.states[prev][st.robot].pos, to: st.target, direction: st.direction});
+        }
+      });
+    } else {
+      state.forEach(function (r, i) {
+        if (r.target !== null) moves.push({robot: i, from: r.pos, to: r.target, direction: dirs[i]});
+      });
+    }
     stage.arrows(moves);
+    steps.forEach(function (st) {
+      if (st.action === "look" && st.target === null) stage.nullLook(st.robot, positions[st.robot]);
+    });
     stage.robots(positions, acted);
 
     var text = this.text;
     while (text.firstChild) text.removeChild(text.firstChild);
-    text.appendChild(document.createTextNode(T.narration[k] || ""));
+    text.appendChild(document.createTextNode(
+      this.sync && k ? "round " + j + ": " + roundText(tr, T.narration, prev, k) : T.narration[k] || ""));
     var facts = [];
     var ds = tr.d_star ? tr.d_star[k] : null;
     if (ds !== null && ds !== undefined) facts.push("D* = " + ds);
     // A state with two robots on one tick (a collision) is no configuration: no class, no lines of symmetry.
     if (T.classes && T.classes[k]) facts.push("class " + T.classes[k], T.axes[k].length + " line(s) of symmetry");
+    else if (new Set(positions.map(String)).size < positions.length) facts.push("a collision: two robots on one point");
     facts.push("robots at " + fmtList(positions));
     htmlEl("br", {}, text);
     text.appendChild(document.createTextNode(facts.join(" \u00B7 ")));
@@ -465,9 +604,10 @@
 
     this.cursor.setAttribute("x1", this.x(k));
     this.cursor.setAttribute("x2", this.x(k));
-    this.column.setAttribute("x", this.x(Math.max(k - 1, 0)));
+    this.column.setAttribute("x", this.x(prev));
+    this.column.setAttribute("width", Math.max(k - prev, 1) * this.cw);
     this.column.style.display = k ? "" : "none";
-    this.points.forEach(function (p, j) { if (p) p.classList.toggle("current", j === k); });
+    this.points.forEach(function (p, i) { if (p) p.classList.toggle("current", i === k); });
   };
 
   function setActive(v) {
@@ -484,7 +624,7 @@
     if (!v || e.altKey || e.ctrlKey || e.metaKey) return;
     var t = e.target, tag = t && t.tagName ? t.tagName.toLowerCase() : "";
     if (tag === "input" || tag === "select" || tag === "textarea") return;
-    var to = {ArrowRight: v.k + 1, ArrowLeft: v.k - 1, Home: 0, End: v.K}[e.key];
+    var to = {ArrowRight: v.stepped(1), ArrowLeft: v.stepped(-1), Home: 0, End: v.K}[e.key];
     if (to === undefined) return;
     e.preventDefault();
     v.show(to);
@@ -521,7 +661,7 @@
       keys.forEach(function (k) {
         var row = htmlEl("tr", {}, table);
         htmlEl("td", {}, row, k);
-        htmlEl("td", {}, row, JSON.stringify(view.facts[k]));
+        htmlEl("td", {}, row, fmtValue(view.facts[k]));
       });
     }
     var items = [];
