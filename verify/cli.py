@@ -20,7 +20,8 @@ from typing import Sequence, TextIO
 from model.errors import InputError
 from verify import __version__
 
-COMMANDS = ("classify", "explore", "replay", "view", "prove", "synthesize", "check", "export_promela", "crosscheck", "simulate")
+COMMANDS = ("classify", "explore", "replay", "view", "prove", "synthesize", "check", "export_promela", "crosscheck", "simulate",
+            "continuous")
 
 
 class UsageError(Exception):
