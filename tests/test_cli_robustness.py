@@ -44,17 +44,6 @@ class Ran(Exception):
     """Raised by a stand-in for a long run: the command got past its input checks."""
 
 
-@pytest.fixture
-def no_runs(monkeypatch):
-    """Every long run fails the test if it starts: bad paths must be reported before it."""
-    def ran(*a, **k):
-        raise AssertionError("the run started before the bad input was reported")
-    monkeypatch.setattr("verify.cmd_check.run_check", ran)
-    monkeypatch.setattr("verify.cmd_explore.explore_start", ran)
-    import proofs
-    monkeypatch.setattr(proofs, "run_claims", ran)
-
-
 # --- item 4: output paths are checked before the run ---------------------------------------------
 
 def test_out_to_an_existing_file_is_refused_before_the_run(tmp_path, no_runs):
@@ -193,7 +182,7 @@ def traces(tmp_path_factory):
                  ["--ticks", "16", "0,1,3,5", "--algorithm", "bug-orientation-tie"]):
         rc, _, err = run("explore", *argv, "--out", d)
         assert rc == 1, err
-    found = {p.name: json.loads(p.read_text()) for p in sorted(d.glob("*.json"))}
+    found = {p.name: json.loads(p.read_text()) for p in sorted(d.glob("*/*.json"))}  # explore: a folder per run
     assert {t["property"] for t in found.values()} >= {"terminates", "collision_free", "min_sum", "target_invariance"}
     return found
 

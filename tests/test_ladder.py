@@ -215,14 +215,6 @@ def test_an_unknown_row_says_why(tmp_path):
 # --- the command line --------------------------------------------------------------------------------
 
 
-@pytest.fixture
-def no_runs(monkeypatch):
-    def ran(*a, **k):
-        raise AssertionError("the run started before the bad input was reported")
-    monkeypatch.setattr("verify.cmd_check.run_check", ran)
-    monkeypatch.setattr("verify.cmd_explore.explore_start", ran)
-
-
 @pytest.mark.parametrize("argv, fragment", [
     (["check", "--n", "3", "--ladder", "0"], "must be at least 1, got 0"),
     (["check", "--n", "3", "--ladder", "two"], "'two' is not a whole number"),
