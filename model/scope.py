@@ -117,6 +117,24 @@ def verdict_text(verdict: Verdict, s: Scope, *, witness_ticks: int | None = None
     return unknown_text(s, reasons)
 
 
+def static_text(n: int, *, z3: bool, enumeration_ticks: int | None, segment_length: int | None,
+                synthesis_ticks: tuple[int, ...] = ()) -> str:
+    """What a row decided without running the algorithm on the circle covers: Z3 over real positions, every
+    real configuration of n robots; an enumeration, the configurations of its grid (or the segment's points);
+    synthesis, decision tables and adversaries of its grids."""
+    parts = []
+    if synthesis_ticks:
+        grids = " and ".join(map(str, synthesis_ticks))
+        parts.append(f"synthesis: {GRID_ONLY} ({grids} ticks: tables that target ticks, adversaries that stop on them)")
+    if z3:
+        parts.append(f"Z3: every real configuration of {n} robots")
+    if enumeration_ticks is not None:
+        parts.append(f"enumeration: the configurations on {enumeration_ticks} ticks only")
+    if segment_length is not None:
+        parts.append(f"the segment [0, {segment_length}] on its integer points only, not the circle")
+    return "; ".join(parts) or "not decided on the real circle"
+
+
 def off_grid_line(count: int) -> str:
     """The ledger's count of starts left UNKNOWN by a Look whose move leaves the grid."""
     return f"{count} start{'' if count == 1 else 's'} UNKNOWN: off-grid move"

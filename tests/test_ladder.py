@@ -21,6 +21,7 @@ from scheduler_explorer.explorer import ExploreSettings
 from scheduler_explorer.ladder import combined_verdict, is_stable, run_ladder, scaled
 from scheduler_explorer.properties import PROPERTY_NAMES
 from verify.check import run_check
+from verify.ledger import CLAIMS
 from verify.cli import main
 
 H, R, U = Verdict.HOLDS, Verdict.REFUTED, Verdict.UNKNOWN
@@ -181,7 +182,9 @@ def test_every_explore_row_says_what_it_covers_on_the_real_circle(n4_ladder):
     assert by["obs-02"]["real_circle"] == ("an execution of the real circle (stops at multiples of 1/16, any δ ≤ 1/16), "
                                            "re-checked by the simulator")
     assert by["lem-correct-symu"]["real_circle"] == holds
-    assert by["r-2"]["real_circle"] is None and by["l-1"]["real_circle"] is None  # enumeration; the segment
+    # rows that do not run the algorithm on the circle say what their method covers
+    assert by["r-2"]["real_circle"] == "enumeration: the configurations on 16 ticks only"
+    assert by["l-1"]["real_circle"] == "the segment [0, 8] on its integer points only, not the circle"
     assert report["real_circle"]["holds"] == holds and report["real_circle"]["rungs"] == [16, 32]
     assert f"  {holds}: " in out
     cases = {c.get("name"): c for c in ET.parse(d / "j.xml").getroot().iter("testcase")}
@@ -198,7 +201,8 @@ def test_a_table_algorithm_is_this_grid_only_in_the_ledger_and_junit(tmp_path):
                        "--junit", tmp_path / "j.xml")
     assert rc == 1 and err == ""  # UNKNOWN: the narrower rows and the segment
     grid_only = holds_text(scope_of(get_algorithm(f"table:{f}"), 12))
-    rows = [c for c in json.loads((tmp_path / "r" / "report.json").read_text())["claims"] if c["real_circle"]]
+    explored = {c.id for c in CLAIMS if c.classes and c.classes != ("segment",)}
+    rows = [c for c in json.loads((tmp_path / "r" / "report.json").read_text())["claims"] if c["id"] in explored]
     assert rows and all(c["real_circle"].startswith(grid_only) for c in rows)
     assert f"  {grid_only}: l-3" in out
     systems = [c.find("system-out").text for c in ET.parse(tmp_path / "j.xml").getroot().iter("testcase")]

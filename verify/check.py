@@ -15,7 +15,7 @@ from dataclasses import dataclass, field, replace
 from model.classes import SUBCLASSES, classify
 from model.errors import InputError
 from model.geometry import Segment, all_rings
-from model.scope import Scope, off_grid_line, scope_of, verdict_text
+from model.scope import Scope, off_grid_line, scope_of, static_text, verdict_text
 from model.verdicts import Solvability, Verdict
 from proofs import enumeration
 from proofs.registry import BY_ID, Z3_IDS
@@ -218,6 +218,16 @@ LADDER_NO_SOLVABILITY = ("--ladder refines the executions of one algorithm, --so
                          "can do (on m and 2m ticks): run them separately")
 
 
+def split_jobs(jobs: int, proofs: bool) -> tuple[int, int]:
+    """``--jobs`` as a total of busy processes: (exploration workers, Z3 workers).  Z3 gets half (it is
+    mostly the slower part), the exploration the rest; one exploration worker is this process itself.
+    ``jobs`` = 1 with proofs: one of each, the solver started only once the exploration is done."""
+    if not proofs:
+        return jobs, 0
+    z3 = max(1, jobs // 2)
+    return max(1, jobs - z3), z3
+
+
 def run_check(n: int, ticks: int, segment_length: int, settings: ExploreSettings, *, jobs: int = 1,
               proofs: bool = True, timeout: float = 60.0, progress=None, mapper_factory=None,
               solvability: float | None = None, synthesis_progress=None, ladder: int = 1) -> CheckResult:
@@ -233,11 +243,12 @@ def run_check(n: int, ticks: int, segment_length: int, settings: ExploreSettings
         raise InputError(LADDER_NO_SOLVABILITY)
     res = CheckResult(n, ticks, segment_length, settings, rungs=ladder)
     t0 = time.perf_counter()
-    # The solver runs in worker processes while this one explores: two by
-    # default, since the exploration itself is mostly the faster part.
-    pool = ProcessPoolExecutor(max_workers=max(2, jobs), initializer=ignore_sigint) if proofs else None
+    # The solver runs in worker processes (its share of --jobs, ``split_jobs``) while this one explores;
+    # with --jobs 1 it starts after the exploration, so that one process is busy at a time.
+    z3_jobs = split_jobs(jobs, proofs)[1]
+    pool = ProcessPoolExecutor(max_workers=z3_jobs, initializer=ignore_sigint) if proofs else None
     tasks = _z3_tasks() if pool else []
-    z3_futures = [pool.submit(_z3_task, task, n, timeout) for task in tasks]
+    z3_futures = [] if jobs == 1 else [pool.submit(_z3_task, task, n, timeout) for task in tasks]
     try:
         for ring in all_rings(n, ticks):
             res.classifications[ring.positions] = classify(ring)
@@ -280,6 +291,8 @@ def run_check(n: int, ticks: int, segment_length: int, settings: ExploreSettings
             res.solvability = decide(Scope(n, ticks, tuple(res.classifications), settings.scheduler, settings.delta,
                                            settings.rigid), Budget(seconds=solvability), progress=synthesis_progress)
             res.seconds["synthesis"] = time.perf_counter() - t1
+        if tasks and not z3_futures and not res.interrupted:  # --jobs 1: the solver's turn now
+            z3_futures = [pool.submit(_z3_task, task, n, timeout) for task in tasks]
         if z3_futures and not res.interrupted:
             t1 = time.perf_counter()
             _wait_for_z3(z3_futures, tasks, progress)
@@ -370,6 +383,11 @@ def decide_claims(res: CheckResult, proofs: bool) -> list[LedgerRow]:
             methods.append(replace(sub, reason=f"{part}: {sub.reason}" if sub.reason else part))
         if spec.z3 is not None and proofs:
             methods.append(_z3_method(res, spec, z3_by_id))
+        if real is None:  # decided without running the algorithm on the circle: what its methods cover
+            real = static_text(res.n, z3=spec.z3 is not None and proofs,
+                               enumeration_ticks=res.ticks if spec.enumeration == "circle" else None,
+                               segment_length=res.segment_length if "segment" in (spec.enumeration, *spec.classes) else None,
+                               synthesis_ticks=(res.ticks, 2 * res.ticks) if spec.synthesis or spec.parts else ())
         out.append(LedgerRow(spec, tuple(methods), tuple(traces), real))
     return out
 

@@ -20,7 +20,7 @@ def _fmt_start(pos) -> str:
 
 
 def real_circle_groups(res) -> dict[str, list[str]]:
-    """The explore rows' real-circle scopes (``LedgerRow.real_circle``): text -> claim ids, in ledger order."""
+    """Every row's real-circle scope (``LedgerRow.real_circle``): text -> claim ids, in ledger order."""
     out: dict[str, list[str]] = {}
     for c in res.claims:
         if c.real_circle:
@@ -43,8 +43,8 @@ def off_grid_starts(res) -> list[tuple[int, ...]]:
 
 
 def real_circle_lines(res) -> list[str]:
-    """The ledger's lines on the real circle: each explore row's scope, grouped by text; off-grid starts."""
-    lines = [f"real circle ({algorithm_kind(res)}; explore rows):"]
+    """The ledger's lines on the real circle: each row's scope, grouped by text; off-grid starts."""
+    lines = [f"real circle ({algorithm_kind(res)}), what each row covers:"]
     lines += [f"  {text}: {', '.join(ids)}" for text, ids in real_circle_groups(res).items()]
     off = off_grid_starts(res)
     if off:
