@@ -7,10 +7,16 @@
 * I5 / I6: several lines of symmetry, with an extremal robot on at least one /
   on none of them.
 
-``solvable`` is not the paper's notion: it says whether some optimal polygon
-is invariant under the configuration's whole symmetry group.  When none is,
-the symmetric-execution argument of Lemma lemma-8 shows that no deterministic
-algorithm solves the start; when one is, that argument does not apply.
+``has_invariant_optimal_polygon`` is the premise of the paper's argument, not
+solvability: it says whether some optimal polygon is invariant under the
+configuration's whole symmetry group.  When none is, the symmetric-execution
+argument of Lemma lemma-8 shows that no deterministic algorithm solves the
+start; when one is, that argument does not apply, and only synthesis
+(``verify synthesize``) decides whether some algorithm solves it on a grid.
+
+``optimal_polygons`` are the anchored ones (N_e, through an extremal robot e);
+an invariant optimal polygon need not be among them (it may lie between two
+anchored ones where the cost is flat, on half ticks).
 """
 
 from __future__ import annotations
@@ -35,7 +41,7 @@ class Classification:
     unique_optimum: bool
     d_star: int
     extremal: tuple[int, ...]
-    optimal_polygons: tuple[tuple[int, ...], ...]
+    optimal_polygons: tuple[tuple[int, ...], ...]  # anchored: through an extremal robot
     reflections: tuple[int, ...]
     rotation_order: int
     uniform: bool
@@ -46,7 +52,8 @@ class Classification:
         return len(self.reflections)
 
     @property
-    def solvable(self) -> bool:
+    def has_invariant_optimal_polygon(self) -> bool:
+        """The paper's premise (some optimal polygon is invariant under the symmetries); not solvability."""
         return bool(self.invariant_optimal_polygons)
 
     @property
@@ -96,7 +103,8 @@ def classification_dict(c: Classification) -> dict:
     """The object ``verify classify --json`` prints (positions in ticks).
 
     Vertices of invariant polygons on half ticks stay ``Fraction``s; the
-    command line decides how to write them.
+    command line decides how to write them.  There is no solvability here:
+    only synthesis decides it, on a stated grid.
     """
     r = c.ring
     return {
@@ -108,11 +116,11 @@ def classification_dict(c: Classification) -> dict:
         "unique_optimum": c.unique_optimum,
         "d_star": c.d_star,
         "extremal": list(c.extremal_positions()),
-        "optimal_polygons": [list(p) for p in c.optimal_polygons],
+        "anchored_optimal_polygons": [list(p) for p in c.optimal_polygons],
         "lines_of_symmetry": c.lines_of_symmetry,
         "robots_on_lines": [[r.positions[i] for i in robots_on_line(r, cc)] for cc in c.reflections],
         "rotation_order": c.rotation_order,
         "uniform": c.uniform,
         "invariant_optimal_polygons": [list(p) for p in c.invariant_optimal_polygons],
-        "solvable": c.solvable,
+        "has_invariant_optimal_polygon": c.has_invariant_optimal_polygon,
     }

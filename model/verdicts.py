@@ -2,25 +2,21 @@
 
 Every layer decides the same three things about a claim or a property: it
 holds, it is refuted (a counterexample was found), or it was not decided.
-Each output names them in its own words, and those words are pinned by files
-(expectations, golden ledgers, exploration JSON), so they are rendered here,
-once:
+Every output (text, JSON, HTML, the ledger, ``verify prove``, expectation
+files) names them by one word, ``word``, rendered here once:
 
-=========  ===========  ===========================  =============  ==============
-member     ``value``    ``word`` (ledger, --expect)  ``proof_word``  ``symbol``
-=========  ===========  ===========================  =============  ==============
-HOLDS      holds        HOLDS                        PROVED         ok
-REFUTED    violated     REFUTED                      REFUTED        FAIL
-UNKNOWN    unknown      UNKNOWN                      UNKNOWN        ?
-=========  ===========  ===========================  =============  ==============
+=========  ===========  ===================  ==========
+member     ``value``    ``word`` (outputs)   ``symbol``
+=========  ===========  ===================  ==========
+HOLDS      holds        HOLDS                ok
+REFUTED    violated     REFUTED              FAIL
+UNKNOWN    unknown      UNKNOWN              ?
+=========  ===========  ===================  ==========
 
-``value`` is the explorer's per-property word (exploration JSON, traces,
-report.json's per-start verdicts).  It is the value, not one rendering among
-others, so that the explorer can use the members where it now uses those
-strings without a file changing: a ``StrEnum`` member equals, prints and
-serialises as its value.  ``proof_word`` is what ``verify prove`` prints and
-writes, ``word`` what the ledger prints and an expectation file holds,
-``symbol`` the ledger's "decided by" column.
+``value`` is the explorer's internal per-property value (in-memory results
+compare with it); it is not an output: ``verify.jsonout`` writes a member as
+its ``word``, and the commands print ``word``.  ``symbol`` is the ledger's
+"decided by" column.
 """
 
 from __future__ import annotations
@@ -40,10 +36,6 @@ class Verdict(enum.StrEnum):
         return _WORDS[self].word
 
     @property
-    def proof_word(self) -> str:
-        return _WORDS[self].proof_word
-
-    @property
     def symbol(self) -> str:
         return _WORDS[self].symbol
 
@@ -58,14 +50,13 @@ class Verdict(enum.StrEnum):
 
 class _Rendering(NamedTuple):
     word: str
-    proof_word: str
     symbol: str
 
 
 _WORDS = {
-    Verdict.HOLDS: _Rendering("HOLDS", "PROVED", "ok"),
-    Verdict.REFUTED: _Rendering("REFUTED", "REFUTED", "FAIL"),
-    Verdict.UNKNOWN: _Rendering("UNKNOWN", "UNKNOWN", "?"),
+    Verdict.HOLDS: _Rendering("HOLDS", "ok"),
+    Verdict.REFUTED: _Rendering("REFUTED", "FAIL"),
+    Verdict.UNKNOWN: _Rendering("UNKNOWN", "?"),
 }
 WORDS = tuple(r.word for r in _WORDS.values())
 

@@ -76,7 +76,7 @@ class CaseCheck:
         return agreement(self.z3, self.cvc5.verdict)
 
     def to_json(self) -> dict:
-        return {"case": self.case, "file": self.file, "z3": self.z3.proof_word, "cvc5": self.cvc5.verdict.proof_word,
+        return {"case": self.case, "file": self.file, "z3": self.z3.word, "cvc5": self.cvc5.verdict.word,
                 "cvc5_seconds": round(self.cvc5.seconds, 3), "cvc5_parse_seconds": round(self.cvc5.parse_seconds, 3),
                 "cvc5_reason": self.cvc5.reason,
                 "agreement": AGREEMENT_WORDS[self.agreement]}
@@ -117,8 +117,8 @@ class CrossResult:
         return combine(c.agreement for c in self.cases)
 
     def to_json(self) -> dict:
-        return {"id": self.id, "n": self.z3.n, "z3": self.z3.verdict.proof_word, "z3_reason": self.z3.reason,
-                "cvc5": self.cvc5_verdict.proof_word,
+        return {"id": self.id, "n": self.z3.n, "z3": self.z3.verdict.word, "z3_reason": self.z3.reason,
+                "cvc5": self.cvc5_verdict.word,
                 "z3_seconds": round(self.z3_seconds, 3), "cvc5_seconds": round(self.cvc5_seconds, 3),
                 "agreement": AGREEMENT_WORDS[self.agreement], "note": self.note,
                 "cases": [c.to_json() for c in self.cases]}

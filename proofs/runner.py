@@ -218,7 +218,12 @@ def _smt2_name(claim_id: str, n: int, case: int | None) -> str:
 
 def _z3_claim(claim_id: str):
     c = BY_ID.get(claim_id)
-    if c is None or c.z3 is None:
+    if c is not None and c.z3 is None:
+        # a ledger claim decided by other methods: name the command that decides it, not "unknown"
+        command = "verify check --solvability" if c.synthesis and len(c.methods) == 1 else "verify check"
+        raise InputError(f"claim '{claim_id}' has no Z3 query: {command} decides it (by {', '.join(c.methods)}); "
+                         f"verify prove decides {', '.join(Z3_IDS)}")
+    if c is None:
         raise InputError(f"unknown claim '{claim_id}' (known: {', '.join(Z3_IDS)})")
     return c
 

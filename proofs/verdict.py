@@ -48,5 +48,5 @@ class ClaimResult:
 
     def to_json(self) -> dict:
         """The object ``verify prove --json`` prints."""
-        return {"id": self.id, "n": self.n, "verdict": self.verdict.proof_word, "seconds": round(self.seconds, 3),
+        return {"id": self.id, "n": self.n, "verdict": self.verdict.word, "seconds": round(self.seconds, 3),
                 "witness": self.witness, "reason": self.reason}

@@ -162,7 +162,7 @@ def invariant_optimal_polygons(ring: Ring) -> list[tuple]:
     return sorted(out)
 
 
-def solvable(ring: Ring) -> bool:
+def has_invariant_optimal_polygon(ring: Ring) -> bool:
     """Some polygon on the half-tick grid is invariant and optimal (stops at the first)."""
     m, n = ring.ticks, ring.n
     best = d_star(ring)
@@ -207,7 +207,7 @@ class Report:
     rotation_order: int
     uniform: bool
     invariant_optimal_polygons: tuple
-    solvable: bool
+    has_invariant_optimal_polygon: bool
 
 
 def report(ring: Ring) -> Report:
@@ -225,5 +225,5 @@ def report(ring: Ring) -> Report:
         rotation_order=len(rotations(ring)),
         uniform=uniform(ring),
         invariant_optimal_polygons=inv,
-        solvable=bool(inv),
+        has_invariant_optimal_polygon=bool(inv),
     )

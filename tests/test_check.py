@@ -60,7 +60,7 @@ def test_n4_matches_its_expectations_and_every_counterexample_replays(tmp_path, 
     rc, out, err = run("check", "--n", "4", "--out", "runs/n4", "--quiet", "--expect", str(exp))
     assert rc == 0, err
     traces = sorted((tmp_path / "runs" / "n4" / "counterexamples").glob("*.json"))
-    assert len(traces) == 14
+    assert len(traces) == 45  # one per (start, property) violated: 37 failing starts (issue 28, item 4)
     for t in traces:
         rc, rout, rerr = run("replay", str(t))
         assert rc == 0, (t.name, rerr)

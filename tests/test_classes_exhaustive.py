@@ -6,9 +6,9 @@ agreed on every configuration).  A change in any of them means the model's
 notion of D*, extremal robot, symmetry or class has changed.
 
 Counts are of configurations up to rotation and reflection
-(``model.geometry.all_rings``).  ``solvable`` is the model's notion (some
+(``model.geometry.all_rings``).  ``has_invariant_optimal_polygon`` is the model's notion (some
 optimal polygon invariant under the whole symmetry group, see model.classes);
-at these sizes every start is solvable in that sense, including all of I3
+at these sizes every start has one, including all of I3
 and I6, which the paper's Table tab:config-summary lists as unsolvable.
 """
 
@@ -65,7 +65,7 @@ def tally(cs):
     return (
         len(cs),
         dict(Counter(c.subclass for c in cs)),
-        dict(Counter(c.cls for c in cs if c.solvable)),
+        dict(Counter(c.cls for c in cs if c.has_invariant_optimal_polygon)),
         sum(c.uniform for c in cs),
         sum(1 for c in cs if c.cls == "I5" and not c.uniform),
     )
@@ -102,7 +102,7 @@ def brute_tally(n, m):
     return (
         len(reports),
         dict(Counter(b.subclass for b in reports)),
-        dict(Counter(b.cls for b in reports if b.solvable)),
+        dict(Counter(b.cls for b in reports if b.has_invariant_optimal_polygon)),
         sum(b.uniform for b in reports),
         sum(1 for b in reports if b.cls == "I5" and not b.uniform),
     )
@@ -130,7 +130,7 @@ def assert_agrees_with_brute(c):
     assert c.extremal_positions() == b.extremal, r
     assert fr(c.optimal_polygons) == fr(b.optimal_polygons), r
     assert c.reflections == b.reflections and c.rotation_order == b.rotation_order, r
-    assert c.uniform == b.uniform and c.solvable == b.solvable, r
+    assert c.uniform == b.uniform and c.has_invariant_optimal_polygon == b.has_invariant_optimal_polygon, r
     if c.reflections:
         assert fr(c.invariant_optimal_polygons) == fr(b.invariant_optimal_polygons), r
     else:

@@ -17,8 +17,9 @@ import brute  # noqa: E402  (tests/brute.py)
 from model.geometry import Ring  # noqa: E402
 from verify.cli import main  # noqa: E402
 
-KEYS = {"ticks", "n", "positions", "class", "unique_optimum", "d_star", "extremal", "optimal_polygons",
-        "lines_of_symmetry", "rotation_order", "uniform", "invariant_optimal_polygons", "solvable"}
+KEYS = {"ticks", "n", "positions", "class", "unique_optimum", "d_star", "extremal",
+        "anchored_optimal_polygons", "lines_of_symmetry", "rotation_order", "uniform", "invariant_optimal_polygons",
+        "has_invariant_optimal_polygon"}
 
 
 def run(*argv):
@@ -35,12 +36,11 @@ def classify_json(*argv):
 
 
 def as_fraction(v):
-    """JSON writes half ticks as 7.5 (exact in binary) and other fractions as "a/b"."""
+    """JSON writes a whole number as an int and any other rational as "p/q" in lowest terms, never a float."""
+    assert not isinstance(v, float), v
     if isinstance(v, str):
-        return Fraction(v)
-    if isinstance(v, float):
         f = Fraction(v)
-        assert f.denominator in (1, 2)
+        assert f.denominator > 1 and v == f"{f.numerator}/{f.denominator}", v
         return f
     return Fraction(v)
 
@@ -55,15 +55,15 @@ def test_json_keys_and_example():
     assert d["ticks"] == 16 and d["n"] == 4 and d["positions"] == [0, 1, 3, 5]
     assert d["class"] == "I1" and d["subclass"] == "I1''" and d["unique_optimum"] is False
     assert d["d_star"] == 9 and d["extremal"] == [1, 3]
-    assert d["optimal_polygons"] == [[1, 5, 9, 13], [3, 7, 11, 15]]
+    assert d["anchored_optimal_polygons"] == [[1, 5, 9, 13], [3, 7, 11, 15]]
     assert d["lines_of_symmetry"] == 0 and d["rotation_order"] == 1 and d["uniform"] is False
-    assert d["solvable"] is True
+    assert d["has_invariant_optimal_polygon"] is True and "solvable" not in d
 
 
 def test_json_half_ticks_and_fraction_input():
     d = classify_json("--ticks", "12", "0", "1", "5", "6")  # several position arguments
     assert d["positions"] == [0, 1, 5, 6] and d["class"] == "I3"
-    assert d["invariant_optimal_polygons"] == [[1.5, 4.5, 7.5, 10.5]]
+    assert d["invariant_optimal_polygons"] == [["3/2", "9/2", "15/2", "21/2"]]
     d = classify_json("0,1/4,13/25")
     assert d["ticks"] == 300 and d["positions"] == [0, 75, 156]
     d = classify_json("0,1/4,1/2,3/4")
@@ -78,17 +78,17 @@ def check_against_brute(d, r: Ring):
     assert d["unique_optimum"] == (len(b.extremal) == 1)
     assert d["d_star"] == b.d_star == brute.global_optimum(r)
     assert d["extremal"] == list(b.extremal)
-    assert polys(d["optimal_polygons"]) == polys(b.optimal_polygons)
+    assert polys(d["anchored_optimal_polygons"]) == polys(b.optimal_polygons)
     assert d["lines_of_symmetry"] == len(b.reflections)
     assert d["rotation_order"] == b.rotation_order
     assert d["uniform"] == b.uniform
-    assert d["solvable"] == b.solvable
+    assert d["has_invariant_optimal_polygon"] == b.has_invariant_optimal_polygon
     assert d["robots_on_lines"] == [[x for x in r.positions if brute.on_axis(x, c, r.ticks)] for c in b.reflections]
     inv = polys(d["invariant_optimal_polygons"])
     if b.reflections:
         assert inv == polys(b.invariant_optimal_polygons)
     else:
-        assert set(inv) <= set(polys(b.invariant_optimal_polygons)) and bool(inv) == b.solvable
+        assert set(inv) <= set(polys(b.invariant_optimal_polygons)) and bool(inv) == b.has_invariant_optimal_polygon
 
 
 def random_configs(count, seed=2024):
@@ -193,16 +193,17 @@ def test_readable_summary():
         "circle of 16 ticks, n = 4, robots at [0, 1, 3, 5]",
         "class I1'': 0 line(s) of symmetry, rotation order 1",
         "D* = 9, extremal robots at [1, 3] (multiple optimal assignment)",
-        "optimal polygons: [[1, 5, 9, 13], [3, 7, 11, 15]]",
-        "optimal polygons invariant under the symmetry group: [[1, 5, 9, 13], [3, 7, 11, 15]]",
-        "solvable (some optimal polygon is invariant): yes",
+        "anchored optimal polygons (through an extremal robot): [[1, 5, 9, 13], [3, 7, 11, 15]]",
+        "optimal polygons invariant under the symmetry group (any rotation): [[1, 5, 9, 13], [3, 7, 11, 15]]",
+        "invariant optimal polygon (the paper's premise, not solvability): yes",
+        "solvability: not decided here; verify synthesize --n 4 --ticks 16 --starts 0,1,3,5 decides it on 16 and 32 ticks",
     ]
     code, out, err = run("classify", "--ticks", "12", "0,3,6,9")
     assert code == 0
     assert "class I5: 4 line(s) of symmetry, rotation order 4, already uniform" in out
     assert "(multiple optimal assignment)" in out
     code, out, err = run("classify", "--ticks", "12", "0,1,5,6")
-    assert "optimal polygons invariant under the symmetry group: [[1.5, 4.5, 7.5, 10.5]]" in out
+    assert "optimal polygons invariant under the symmetry group (any rotation): [[3/2, 9/2, 15/2, 21/2]]" in out
     code, out, err = run("classify", "--ticks", "12", "0,1,3")
     assert "class I1': " in out and "(unique optimal assignment)" in out
 

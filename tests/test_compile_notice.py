@@ -122,7 +122,8 @@ def test_after_the_warm_up_explorations_compile_nothing_more():
 
 @pytest.mark.slow
 def test_explore_announces_a_compile_once_and_a_load_never(tmp_path):
-    env = _env(tmp_path / "numba")
+    # a small explore never loads the kernel (tests/test_trust_cli.py): force it, as the check above does
+    env = _env(tmp_path / "numba", MINSUM_KERNEL="numba")
     code, lines = _verify(tmp_path, env, "explore", "--ticks", "12", "0,1,3", "--out", "t")
     assert code == 0 and lines == [COMPILE_NOTICE], lines
     code, lines = _verify(tmp_path, env, "explore", "--ticks", "12", "0,1,3", "--out", "t")

@@ -125,7 +125,7 @@ def test_classification_is_equivariant(rt):
     img = r.transform(t)
     a, b = classify(r), classify(img)
     for attr in ("cls", "subclass", "unique_optimum", "d_star", "rotation_order", "lines_of_symmetry",
-                 "uniform", "solvable"):
+                 "uniform", "has_invariant_optimal_polygon"):
         assert getattr(a, attr) == getattr(b, attr), attr
     assert sorted(t.apply(x, m) for x in a.extremal_positions()) == list(b.extremal_positions())
     assert image_polys(a.optimal_polygons, t, m) == [fr(p) for p in b.optimal_polygons]
@@ -358,7 +358,7 @@ def test_classify_agrees_with_brute(r):
     assert [fr(p) for p in c.optimal_polygons] == [fr(p) for p in b.optimal_polygons]
     assert c.reflections == b.reflections and c.rotation_order == b.rotation_order
     assert c.uniform == b.uniform
-    assert c.solvable == b.solvable == brute.solvable(r)
+    assert c.has_invariant_optimal_polygon == b.has_invariant_optimal_polygon == brute.has_invariant_optimal_polygon(r)
     model_inv = [fr(p) for p in c.invariant_optimal_polygons]
     brute_inv = [fr(p) for p in b.invariant_optimal_polygons]
     if c.reflections:
@@ -383,7 +383,7 @@ def test_hand_checked_examples():
     # yet the invariant polygon (0,4,8,12) costs D* = 10 (Lemma lemma-8 does not apply)
     c = classify(Ring(16, (0, 1, 3, 4)))
     assert (c.cls, c.d_star, c.reflections, c.extremal_positions()) == ("I3", 10, (4,), (1, 3))
-    assert c.invariant_optimal_polygons == ((0, 4, 8, 12),) and c.solvable
+    assert c.invariant_optimal_polygons == ((0, 4, 8, 12),) and c.has_invariant_optimal_polygon
     # odd n with a line: the robot on it is extremal here (I2)
     c = classify(Ring(12, (0, 1, 11)))
     assert (c.cls, c.extremal_positions(), c.d_star) == ("I2", (0,), 6)
@@ -408,5 +408,5 @@ def test_classify_agrees_with_brute_random_sample(seed):
         m = n * rnd.randint(1, 30 // n)
         r = Ring(m, tuple(rnd.sample(range(m), n)))
         c, b = classify(r), brute.report(r)
-        assert (c.subclass, c.d_star, c.extremal_positions(), c.solvable) == (b.subclass, b.d_star, b.extremal, b.solvable)
+        assert (c.subclass, c.d_star, c.extremal_positions(), c.has_invariant_optimal_polygon) == (b.subclass, b.d_star, b.extremal, b.has_invariant_optimal_polygon)
         assert d_star(r) == brute.global_optimum(r)

@@ -139,7 +139,7 @@ def test_a_wrong_cvc5_answer_is_a_disagreement(monkeypatch):
 
     rc, out, err = run("--n", "3", "--claim", "l-5", "--claim", "r-2:value", "--cross", "cvc5")
     assert rc == 1 and err == ""
-    assert "DISAGREE: r-2:value r-2_value-n3-case002.smt2: z3 PROVED, cvc5 REFUTED" in out
+    assert "DISAGREE: r-2:value r-2_value-n3-case002.smt2: z3 HOLDS, cvc5 REFUTED" in out
     assert "DISAGREEMENT on 1 queries" in out.splitlines()[-1]
 
 
@@ -163,8 +163,8 @@ def test_an_unknown_from_cvc5_is_reported_as_unknown(monkeypatch):
     rc, out, _ = run("--n", "3", "--claim", "l-6", "--cross", "cvc5")
     assert rc == 1
     table, case, summary = out.splitlines()[1:]
-    assert table.split()[1::2][:2] == ["PROVED", "UNKNOWN"] and table.endswith("undecided")
-    assert case == "undecided: l-6 l-6-n3.smt2: z3 PROVED, cvc5 UNKNOWN (cvc5: timeout)"
+    assert table.split()[1::2][:2] == ["HOLDS", "UNKNOWN"] and table.endswith("undecided")
+    assert case == "undecided: l-6 l-6-n3.smt2: z3 HOLDS, cvc5 UNKNOWN (cvc5: timeout)"
     assert "1 queries undecided" in summary and "DISAGREE" not in out
 
 
@@ -191,7 +191,7 @@ def test_cli_agreement_exits_0_even_with_refuted_claims(tmp_path):
     head, r02, l5, summary = out.splitlines()
     assert head.split() == ["claim", "z3", "seconds", "cvc5", "seconds", "queries", "agreement"]
     assert r02.split()[:2] + r02.split()[3:4] + r02.split()[-2:] == ["r-02", "REFUTED", "REFUTED", "1", "agree"]
-    assert l5.split()[1] == l5.split()[3] == "PROVED"
+    assert l5.split()[1] == l5.split()[3] == "HOLDS"
     assert summary.startswith("2 claims, 3 queries: z3 ") and summary.endswith("cvc5 agrees with z3 on every query")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["l-5-n4-case000.smt2", "l-5-n4-case001.smt2",
                                                           "r-02-n4-case000.smt2"]
@@ -202,9 +202,9 @@ def test_cli_json():
     assert rc == 0
     (d,) = json.loads(out)
     assert {k: d[k] for k in ("id", "n", "z3", "cvc5", "agreement")} == {
-        "id": "r-2", "n": 3, "z3": "PROVED", "cvc5": "PROVED", "agreement": "agree"}
+        "id": "r-2", "n": 3, "z3": "HOLDS", "cvc5": "HOLDS", "agreement": "agree"}
     assert [c["file"] for c in d["cases"]] == ["r-2-n3-case000.smt2", "r-2-n3-case001.smt2"]
-    assert all(c["z3"] == c["cvc5"] == "PROVED" and c["cvc5_seconds"] >= 0 for c in d["cases"])
+    assert all(c["z3"] == c["cvc5"] == "HOLDS" and c["cvc5_seconds"] >= 0 for c in d["cases"])
 
 
 def test_cli_other_solver_exits_2_with_one_line():

@@ -199,14 +199,14 @@ def test_explore_cli(tmp_path):
                "--graph", str(tmp_path / "g.graphml")], out=out, err=io.StringIO())
     assert rc == 1
     d = json.loads(out.getvalue())
-    assert d["states"] == 348 and d["properties"]["min_sum"]["verdict"] == "violated"
+    assert d["states"] == 348 and d["properties"]["min_sum"]["verdict"] == "REFUTED"
     assert (tmp_path / "g.graphml").exists()
     for prop, info in d["properties"].items():
         if info["trace"]:
             replay(json.loads(open(info["trace"]).read()))
     out = io.StringIO()
     assert main(["explore", "--ticks", "20", "0,2,3,7,11", "--out", str(tmp_path)], out=out, err=io.StringIO()) == 0
-    assert "states: 87, transitions: 256" in out.getvalue()
+    assert "states: 87, transitions: 256 (" in out.getvalue()
 
 
 def test_explore_bad_input():

@@ -372,7 +372,7 @@ def test_browser_shows_the_lasso_d_star_and_the_start(browser, explored, tmp_pat
     assert got["axes"] == len(axes)
     verdicts = {r.get_attribute("data-property"): r.find_element(By.CSS_SELECTOR, ".verdict").text
                 for r in browser.find_elements(By.CSS_SELECTOR, "#property-table tbody tr")}
-    assert verdicts == {p: Verdict(info["verdict"]).word for p, info in result["properties"].items()}
+    assert verdicts == {p: info["verdict"] for p, info in result["properties"].items()}  # JSON holds the word
     start = browser.find_element(By.CSS_SELECTOR, ".config-view")
     ring = Ring(result["ticks"], tuple(result["positions"]))
     assert len(start.find_elements(By.CSS_SELECTOR, "line.axis")) == len(reflections(ring))

@@ -18,7 +18,7 @@ def test_proved_claims_exit_0():
     rc, out, err = run("--n", "3", "--claim", "l-5", "--claim", "r-1")
     assert rc == 0 and err == ""
     lines = out.splitlines()
-    assert [ln.split()[:2] for ln in lines] == [["l-5", "PROVED"], ["r-1", "PROVED"]]
+    assert [ln.split()[:2] for ln in lines] == [["l-5", "HOLDS"], ["r-1", "HOLDS"]]
 
 
 def test_refuted_claim_prints_witness_and_exits_1():
@@ -35,7 +35,7 @@ def test_json_keys_and_witness():
     for d in data:
         assert {"id", "n", "verdict", "seconds", "witness", "reason"} <= set(d)
     bad, good = data
-    assert good["verdict"] == "PROVED" and good["witness"] is None
+    assert good["verdict"] == "HOLDS" and good["witness"] is None
     w = bad["witness"]
     assert bad["verdict"] == "REFUTED" and {"ticks", "positions", "moves"} <= set(w)
     assert w["moves"]["movers"] and all(0 <= p < w["ticks"] for p in w["positions"])

@@ -16,9 +16,10 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_each_output_renders_the_words_it_always_has():
-    # explorer JSON / traces, ledger and --expect files, verify prove, the ledger's "decided by" column
-    assert [(v.value, v.word, v.proof_word, v.symbol) for v in Verdict] == [
-        ("holds", "HOLDS", "PROVED", "ok"), ("violated", "REFUTED", "REFUTED", "FAIL"), ("unknown", "UNKNOWN", "UNKNOWN", "?")]
+    # the in-memory value, the one output word (every command, JSON, HTML, ledger, --expect), the "decided by" symbol
+    assert [(v.value, v.word, v.symbol) for v in Verdict] == [
+        ("holds", "HOLDS", "ok"), ("violated", "REFUTED", "FAIL"), ("unknown", "UNKNOWN", "?")]
+    assert not hasattr(Verdict.HOLDS, "proof_word")
 
 
 def test_members_stand_in_for_the_explorers_strings():

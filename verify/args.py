@@ -75,3 +75,29 @@ def algorithm_names(text: str) -> list[str]:
     if len(set(names)) != len(names):
         raise InputError(f"--algorithm names an algorithm twice: '{text}'")
     return names
+
+
+def option_defaults(p: argparse.ArgumentParser, *keep: str) -> dict[str, object]:
+    """Every option of ``p`` (dest -> default) except --help and ``keep``: what ``refuse_given`` compares."""
+    return {a.dest: a.default for a in p._actions if a.option_strings and a.dest not in ("help", *keep)}
+
+
+def refuse_given(args, defaults: dict[str, object], reason: str) -> None:
+    """InputError naming the options of ``defaults`` that were given (differ from their default): ``reason``
+    says why they would be ignored, so that an ignored argument is refused rather than dropped silently."""
+    given = [f"--{d.replace('_', '-')}" for d, v in defaults.items() if getattr(args, d, v) != v]
+    if given:
+        raise InputError(f"{', '.join(given)}: {reason}, so {'it' if len(given) == 1 else 'they'} would be ignored")
+
+
+def property_list(text: str) -> tuple[str, ...]:
+    """``--properties a,b,...``: property names of ``scheduler_explorer.properties``, each once, in its order."""
+    from scheduler_explorer.properties import PROPERTY_NAMES
+
+    names = [x.strip() for x in text.split(",")]
+    bad = [x for x in names if x not in PROPERTY_NAMES]
+    if bad or not names:
+        raise argparse.ArgumentTypeError(f"unknown property {', '.join(map(repr, bad))} (known: {', '.join(PROPERTY_NAMES)})")
+    if len(set(names)) != len(names):
+        raise argparse.ArgumentTypeError(f"a property is named twice: '{text}'")
+    return tuple(p for p in PROPERTY_NAMES if p in names)

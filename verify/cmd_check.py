@@ -17,6 +17,7 @@ from verify.args import algorithm_names, positive_int, positive_seconds, robot_c
 from scheduler_explorer.ladder import check_ladder
 from verify.check import (
     LADDER_NO_SOLVABILITY, MAX_STARTS, Count, Z3Progress, default_segment_length, default_ticks, estimate_work, run_check,
+    split_jobs,
 )
 from verify.compare import run_compare
 from verify.cli import interrupted
@@ -46,7 +47,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--no-proofs", action="store_true", help="skip the Z3 claims")
     p.add_argument("--timeout", type=positive_seconds, default=60.0, help="Z3 timeout per claim in seconds (default 60)")
     p.add_argument("--out", default="verify-report", help="report directory (default ./verify-report)")
-    p.add_argument("--jobs", type=positive_int, default=1, help="worker processes for the exploration (default 1)")
+    p.add_argument("--jobs", type=positive_int, default=1,
+                   help="busy processes in all (default 1): with Z3, half solve and the rest explore; --jobs 1 "
+                        "explores, then solves; more than %d per core is refused without --force" % JOBS_PER_CORE)
     p.add_argument("--backend", choices=("process", "dask"), default="process", help="how --jobs workers run (default process)")
     p.add_argument("--scheduler-address", help="address of a running Dask scheduler (with --backend dask)")
     p.add_argument("--max-states", type=positive_int, default=DEFAULT_MAX_STATES, help="state bound per start (default %(default)s); hitting it makes verdicts unknown")
@@ -201,15 +204,21 @@ def _bar(done: int, total: int, width: int = 24) -> str:
     return "#" * full + "-" * (width - full)
 
 
+# --jobs above this many processes per core only adds switching and memory: refused without --force
+JOBS_PER_CORE = 4
+
+
 def _mapper_factory(args):
-    if args.jobs == 1 and args.backend == "process":
+    # --jobs is the total: the process pool explores with its share (``split_jobs``), a Dask cluster with all
+    jobs = args.jobs if args.backend == "dask" else split_jobs(args.jobs, not args.no_proofs)[0]
+    if jobs == 1 and args.backend == "process":
         return None
     try:
         from scheduler_explorer.parallel import make_mapper
     except ImportError:
         make_mapper = None
     if make_mapper is not None:
-        return lambda: make_mapper(args.jobs, args.backend, args.scheduler_address)
+        return lambda: make_mapper(jobs, args.backend, args.scheduler_address)
     if args.backend == "dask":
         raise InputError("the dask backend is not available in this installation")
 
@@ -217,7 +226,7 @@ def _mapper_factory(args):
     def pool():
         from concurrent.futures import ProcessPoolExecutor
 
-        with ProcessPoolExecutor(args.jobs) as ex:
+        with ProcessPoolExecutor(jobs) as ex:
             class M:
                 @staticmethod
                 def map(fn, items):
@@ -298,6 +307,10 @@ def _run_compare(args, out, err, n: int, ticks: int, seg: int, names: list[str])
 def run(args, out, err) -> int:
     if args.scheduler_address is not None and args.backend != "dask":
         raise InputError("--scheduler-address names a Dask scheduler: it is used only with --backend dask")
+    cores = os.cpu_count() or 1
+    if args.backend == "process" and args.jobs > JOBS_PER_CORE * cores and not args.force:
+        raise InputError(f"--jobs {args.jobs} is more than {JOBS_PER_CORE} processes per core on {cores} core(s): "
+                         f"give at most {JOBS_PER_CORE * cores}, or --force")
     n = args.n
     ticks = args.ticks or default_ticks(n)
     if ticks % n:

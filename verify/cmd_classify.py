@@ -14,8 +14,10 @@ from verify.jsonout import dumps, exact
 def add_parser(sub) -> argparse.ArgumentParser:
     p = sub.add_parser(
         "classify", help="classify one start (class I1..I6, D*, extremal robots, optimal polygons, symmetry)",
-        description="Classify one start configuration as the paper does, with exact arithmetic.",
-        epilog="example: verify classify --ticks 16 0,1,5,6 --json")
+        description="Classify one start configuration as the paper does, with exact arithmetic.  A rational is "
+                    "written as an integer or \"p/q\" (verify.jsonout).  Solvability is not decided here: "
+                    "verify synthesize decides it, on a stated grid.",
+        epilog="exit codes: 0 classified, 2 bad input.  example: verify classify --ticks 16 0,1,5,6 --json")
     add_start_arguments(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     return p
@@ -55,8 +57,16 @@ def run(args, out, err) -> int:
     print(f"class {d['subclass']}: {d['lines_of_symmetry']} line(s) of symmetry, rotation order {d['rotation_order']}"
           + (", already uniform" if d["uniform"] else ""), file=out)
     print(f"D* = {d['d_star']}, extremal robots at {d['extremal']} ({'unique' if d['unique_optimum'] else 'multiple'} optimal assignment)", file=out)
-    print(f"optimal polygons: {d['optimal_polygons']}", file=out)
-    inv = exact(d["invariant_optimal_polygons"])
-    print(f"optimal polygons invariant under the symmetry group: {inv}", file=out)
-    print(f"solvable (some optimal polygon is invariant): {'yes' if d['solvable'] else 'no'}", file=out)
+    print(f"anchored optimal polygons (through an extremal robot): {_polygons(d['anchored_optimal_polygons'])}", file=out)
+    print(f"optimal polygons invariant under the symmetry group (any rotation): "
+          f"{_polygons(d['invariant_optimal_polygons'])}", file=out)
+    print(f"invariant optimal polygon (the paper's premise, not solvability): "
+          f"{'yes' if d['has_invariant_optimal_polygon'] else 'no'}", file=out)
+    print(f"solvability: not decided here; verify synthesize --n {d['n']} --ticks {d['ticks']} "
+          f"--starts {','.join(map(str, d['positions']))} decides it on {d['ticks']} and {2 * d['ticks']} ticks", file=out)
     return 0
+
+
+def _polygons(polys) -> str:
+    """Polygons with their vertices in the JSON's exact form, unquoted: [[5/2, 13/2, ...]]."""
+    return "[" + ", ".join("[" + ", ".join(str(exact(v)) for v in p) + "]" for p in polys) + "]"

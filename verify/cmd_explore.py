@@ -8,15 +8,15 @@ import os
 from model.geometry import Segment
 from model.scope import scope_of, verdict_text
 from model.verdicts import Verdict
-from scheduler_explorer.explorer import DEFAULT_MAX_STATES, explore_start
+from scheduler_explorer.explorer import DEFAULT_MAX_STATES, explore_start, make_oracle
 from scheduler_explorer.ladder import check_ladder, combined_verdict, explore_ladder, is_stable
 from scheduler_explorer.properties import PROPERTIES, PROPERTY_NAMES
-from scheduler_explorer.settings import choose_loop
+from scheduler_explorer.settings import choose_loop, requested_loop
 from verify.args import add_start_arguments, positive_int, property_list, start_from_args
 from verify.cmd_view import write_page
 from verify.common import (
-    add_semantics_arguments, cannot_write, check_output_dir, check_output_file, settings_from_args, trace_filename,
-    write_json,
+    add_semantics_arguments, cannot_write, check_output_dir, check_output_file, run_folder, settings_from_args,
+    trace_filename, write_json,
 )
 from verify.html import explore_html
 from verify.itf import itf_filename, itf_trace
@@ -73,15 +73,14 @@ def run(args, out, err) -> int:
         check_output_dir(args.itf, "--itf")
     K = args.ladder
     check_ladder(K, settings)
-    if choose_loop(settings, len(start.positions), K * ticks) == "numba":  # compiled (announced) or loaded now
-        from scheduler_explorer.loop_compiled import COMPILE_NOTICE, warm_up
-
-        warm_up(lambda: print(COMPILE_NOTICE, file=err, flush=True))
+    # one folder per run (start and settings), so that a second run into --out never sits beside the first's traces
+    run_dir = os.path.join(args.out, run_folder(domain, ticks, start.positions, settings, K))
+    _remove_old_traces(run_dir)
     def rung_done(m, ek, seconds):
         if K > 1:
             print(f"rung {m} ticks: {ek.n_states:,} states, {seconds:.1f} s", file=err, flush=True)
 
-    explorations = explore_ladder(ticks, start.positions, settings, K, progress=rung_done, explore=explore_start)
+    explorations = explore_ladder(ticks, start.positions, settings, K, progress=rung_done, explore=_explorer(err))
     e = explorations[0]
     files, texts, itf_files = {}, {}, {}
     shown = []  # (property, trace, file name) for report.html, which sits beside the traces
@@ -94,7 +93,7 @@ def run(args, out, err) -> int:
             tr = ek.trace(prop)
             if tr is None:  # an off-grid move leaves the recorded violation UNKNOWN
                 continue
-            path = os.path.join(args.out, trace_filename(tr))
+            path = os.path.join(run_dir, trace_filename(tr))
             write_json(path, tr)
             rung_files[-1][prop] = path
             shown.append((prop, tr, os.path.basename(path)))
@@ -139,14 +138,16 @@ def run(args, out, err) -> int:
                             for p in props}
     if args.graph:
         result["graph"] = args.graph
-    result["report"] = os.path.join(args.out, "report.html")
+    result["report"] = os.path.join(run_dir, "report.html")
     write_page(result["report"], explore_html(result, shown))
     if args.json:
         print(dumps(result), file=out)
     else:
         print(f"{domain} of {ticks} ticks, robots at {list(start.positions)}; {settings.scheduler}"
               f"{' rigid' if settings.rigid else f', non-rigid (delta={settings.delta})'}; algorithm {settings.algorithm.name}", file=out)
-        print(f"states: {e.n_states}, transitions: {e.n_transitions}"
+        steps = len(e.edges)  # crosscheck (SPIN) counts 1 + these; the rest are states with a self-loop
+        print(f"states: {e.n_states}, transitions: {e.n_transitions} ({steps} to another state, "
+              f"{e.n_transitions - steps} self-loops: {SELF_LOOP})"
               + ("" if e.complete else f" (bound of {settings.max_states} states hit: verdicts are unknown)"), file=out)
         width = max(len(p.name) for p in props)
         for p in props:
@@ -170,6 +171,51 @@ def run(args, out, err) -> int:
             print(f"graph: {args.graph} ({e.n_states} states, {e.n_transitions} transitions)", file=out)
         print(f"report: {result['report']}", file=out)
     return 0 if all(v is Verdict.HOLDS for v in combined.values()) else 1
+
+
+# what explore's "transitions" adds to the steps between states, which is all verify crosscheck (SPIN) counts
+SELF_LOOP = "states where some step changes nothing"
+
+
+def _explorer(err):
+    """``explore_start`` as a sweep's worker runs it: unless a loop is forced (``MINSUM_KERNEL``), the first
+    ``sweep.PYTHON_BUDGET`` states in the pure-Python loop, and the kernel (compiled, announced, or loaded)
+    only for a start that outgrows them, so that a small run never loads numba."""
+    from scheduler_explorer.sweep import PYTHON_BUDGET
+
+    def kernel():
+        from scheduler_explorer.loop_compiled import COMPILE_NOTICE, warm_up
+
+        warm_up(lambda: print(COMPILE_NOTICE, file=err, flush=True))
+
+    def explore(m, positions, settings):
+        if choose_loop(settings, len(positions), m) != "numba":
+            return explore_start(m, positions, settings)
+        oracle = make_oracle(settings, m)
+        if requested_loop(None) == "auto":
+            e = explore_start(m, positions, settings, oracle=oracle, loop="python", limit=PYTHON_BUDGET)
+            if e.complete or PYTHON_BUDGET >= settings.max_states:
+                return e
+        kernel()
+        return explore_start(m, positions, settings, oracle=oracle)
+    return explore
+
+
+def _remove_old_traces(run_dir: str) -> None:
+    """The traces an earlier run with these settings left in ``run_dir`` (another --properties, or a fixed
+    algorithm that no longer fails): report.html shows this run's only, and so does the folder."""
+    try:
+        names = os.listdir(run_dir)
+    except FileNotFoundError:
+        return
+    except OSError as e:
+        raise cannot_write(run_dir, e) from None
+    for name in names:
+        if name.endswith(".json") and name.startswith(("circle-m", "segment-m")):
+            try:
+                os.remove(os.path.join(run_dir, name))
+            except OSError as e:
+                raise cannot_write(os.path.join(run_dir, name), e) from None
 
 
 def _print_ladder(result: dict, explorations, out) -> None:

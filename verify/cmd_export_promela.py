@@ -35,7 +35,7 @@ def run(args, out, err) -> int:
     start = start_from_args(args)
     domain = "segment" if isinstance(start, Segment) else "circle"
     ticks = start.length if domain == "segment" else start.ticks
-    settings = settings_from_args(args, domain, "none")
+    settings = settings_from_args(args, domain, "none", ticks=ticks)
     command = default_command(ticks, start.positions, settings)
     if args.output:
         check_output_file(args.output, "--output")

@@ -13,12 +13,15 @@ from verify.jsonout import dumps
 def add_parser(sub) -> argparse.ArgumentParser:
     p = sub.add_parser(
         "prove", help="prove or refute the paper's claims with Z3 for a fixed number of robots",
-        description="For each claim, Z3 searches real positions for a counterexample: PROVED when there is none, "
-                    "REFUTED with a witness re-checked in the exact model, UNKNOWN on timeout.  Exit 0 when every "
-                    "claim is PROVED.  With --cross cvc5, cvc5 re-decides every query Z3 decided (a split claim "
+        description="For each claim, Z3 searches real positions for a counterexample: HOLDS when there is none, "
+                    "REFUTED with a witness re-checked in the exact model, UNKNOWN on timeout or a witness that "
+                    "fails its re-check.  With --cross cvc5, cvc5 re-decides every query Z3 decided (a split claim "
                     "case by case) from the SMT-LIB2 text --smt2 writes; per claim both answers and both solvers' "
                     "seconds (the checks alone), then every query they do not agree on, with both answers.",
-        epilog="examples: verify prove --n 4 --claim thm-main:I3:premise --json; verify prove --n 5 --cross cvc5")
+        epilog="exit codes: 0 every claim HOLDS; 1 some claim is REFUTED or UNKNOWN (each line, or the JSON's "
+               "\"verdict\", says which: exit 1 alone does not mean refuted); with --cross, 0 when cvc5 answers every "
+               "query as Z3 did, else 1; 2 bad input; 130 interrupted.  "
+               "examples: verify prove --n 4 --claim thm-main:I3:premise --json; verify prove --n 5 --cross cvc5")
     p.add_argument("--n", type=robot_count, help="number of robots (at least 2)")
     p.add_argument("--claim", action="append", metavar="ID",
                    help="claim to check (repeatable; default: all; --list shows the IDs)")
@@ -72,7 +75,7 @@ def run(args, out, err) -> int:
         print(dumps([r.to_json() for r in results]), file=out)
     else:
         for r in results:
-            print(f"{r.id}  {r.verdict.proof_word}  {r.seconds:.2f}s{_witness_text(r.witness)}  ({r.reason})", file=out)
+            print(f"{r.id}  {r.verdict.word}  {r.seconds:.2f}s{_witness_text(r.witness)}  ({r.reason})", file=out)
     return 0 if all(r.verdict is Verdict.HOLDS for r in results) else 1
 
 
@@ -88,15 +91,15 @@ def _cross(args, out) -> int:
         w = max(len(r.id) for r in results)
         print(f"{'claim':{w}}  {'z3':7} {'seconds':>8}  {args.cross:7} {'seconds':>8}  queries  agreement", file=out)
         for r in results:
-            print(f"{r.id:{w}}  {r.z3.verdict.proof_word:7} {r.z3_seconds:8.2f}  {r.cvc5_verdict.proof_word:7} "
+            print(f"{r.id:{w}}  {r.z3.verdict.word:7} {r.z3_seconds:8.2f}  {r.cvc5_verdict.word:7} "
                   f"{r.cvc5_seconds:8.2f}  {len(r.cases):7}  {AGREEMENT_WORDS[r.agreement]}"
                   + (f"  ({r.note})" if r.note else ""), file=out)
         for r in results:
             for c in r.cases:
                 if c.agreement is not Verdict.HOLDS:
                     why = "; ".join(x for x in (r.z3.reason if c.z3 is Verdict.UNKNOWN else "", c.cvc5.reason) if x)
-                    print(f"{AGREEMENT_WORDS[c.agreement]}: {r.id} {c.file}: z3 {c.z3.proof_word}, "
-                          f"{args.cross} {c.cvc5.verdict.proof_word}" + (f" ({why})" if why else ""), file=out)
+                    print(f"{AGREEMENT_WORDS[c.agreement]}: {r.id} {c.file}: z3 {c.z3.word}, "
+                          f"{args.cross} {c.cvc5.verdict.word}" + (f" ({why})" if why else ""), file=out)
         cases = [c for r in results for c in r.cases]
         bad = sum(c.agreement is Verdict.REFUTED for c in cases)
         undecided = sum(c.agreement is Verdict.UNKNOWN for c in cases)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import tempfile
 
 from model.algorithms.options import parse_option_args
 from model.algorithms.registry import ALGORITHMS, get_algorithm
@@ -23,10 +24,40 @@ def add_semantics_arguments(p) -> None:
     p.add_argument("--option", action="append", default=[], metavar="NAME=VALUE", help="interpretation option of the paper's pseudo-code (repeatable; see README)")
 
 
-def settings_from_args(args, domain: str, reduction: str = "fast") -> ExploreSettings:
+def settings_from_args(args, domain: str, reduction: str = "fast", ticks: int | None = None) -> ExploreSettings:
+    """The settings of the semantics options; ``ticks`` (the circle's, or the segment's length): also
+    refuse a δ no move can reach."""
+    if ticks is not None:
+        check_delta(args.delta, ticks)
     alg = get_algorithm(args.algorithm, parse_option_args(args.option))
     return ExploreSettings(alg, domain, args.scheduler, args.rigid, args.delta, reduction,
                            cache=True, max_states=getattr(args, "max_states", DEFAULT_MAX_STATES))
+
+
+def check_delta(delta: int, ticks: int) -> None:
+    """InputError for a δ of ``ticks`` or more: no move is that long, so every stop would be refused
+    and the run would silently be rigid."""
+    if delta >= ticks:
+        raise InputError(f"--delta {delta} is not less than the {ticks} ticks: no move is that long "
+                         "(for moves that are never stopped early, use --rigid)")
+
+
+def run_folder(domain: str, ticks: int, positions, settings: ExploreSettings, ladder: int = 1) -> str:
+    """The folder name of one explore run inside --out: the start and everything that changes its answer
+    (scheduler, δ or rigid, algorithm, the options that differ from their defaults, no reduction, the ladder),
+    so that two runs into one --out never mix their traces or their report.html."""
+    from model.algorithms.options import OPTIONS
+
+    alg = settings.algorithm
+    name = alg.name[len("table:"):].rsplit("/", 1)[-1].removesuffix(".json") if alg.name.startswith("table:") else alg.name
+    parts = [domain, f"m{ticks}", "_".join(map(str, positions)), settings.scheduler,
+             "rigid" if settings.rigid else f"delta{settings.delta}", ("table-" if alg.name.startswith("table:") else "") + name]
+    parts += [f"{k}={v}" for k, v in sorted(alg.options.items()) if k in OPTIONS and OPTIONS[k].default != v]
+    if settings.reduction == "none":
+        parts.append("no-reduction")
+    if ladder > 1:
+        parts.append(f"ladder{ladder}")
+    return "".join(ch if ch.isalnum() or ch in "-_=." else "_" for ch in "-".join(parts))
 
 
 def trace_filename(trace: dict) -> str:
@@ -73,8 +104,15 @@ def _require_writable_folder(probe: str, path: str, option: str) -> None:
     if not os.path.isdir(probe):
         where = f"{option} {path} is" if probe == path else f"{option} {path}: {probe} is"
         raise InputError(f"{where} a file, not a folder")
+    where = 'the current folder' if probe == '.' else probe
     if not os.access(probe, os.W_OK | os.X_OK):
-        raise InputError(f"{option} {path}: cannot write in {'the current folder' if probe == '.' else probe} (permission denied)")
+        raise InputError(f"{option} {path}: cannot write in {where} (permission denied)")
+    # os.access answers from the mode bits: root passes it everywhere, and a folder such as /proc refuses
+    # writes whatever its bits say.  Making (and removing) an empty folder there is the honest test.
+    try:
+        os.rmdir(tempfile.mkdtemp(prefix=".verify-probe-", dir=probe))
+    except OSError as e:
+        raise InputError(f"{option} {path}: cannot write in {where} ({e.strerror or e})") from None
 
 
 def check_output_dir(path: str, option: str) -> None:

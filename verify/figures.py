@@ -12,7 +12,7 @@ Conventions (the same as ``model.geometry``):
   counter-clockwise.
 * A segment is ``[0, length]`` drawn left to right.
 * Positions may be ``int``, ``float``, ``fractions.Fraction`` or strings such
-  as ``"7/3"`` (the form ``verify.jsonout.exact`` gives non-half fractions).
+  as ``"7/3"`` (the form ``verify.jsonout.exact`` gives every non-integer rational).
 
 Elements carry a ``class`` attribute so tests and stylesheets can find them:
 ``robot`` (one ``<circle>`` per robot, ``robot highlight`` for highlighted

@@ -1,20 +1,30 @@
-"""JSON writing shared by the commands: exact numbers, stable key order."""
+"""JSON writing shared by the commands: exact numbers, one verdict word, stable key order.
+
+A rational is written in one form everywhere: a JSON integer when it is whole, else the
+string "p/q" in lowest terms (so 5/2 is "5/2", never 2.5).  A verdict is written as its
+``Verdict.word`` (HOLDS / REFUTED / UNKNOWN), the word every output uses.
+"""
 
 from __future__ import annotations
 
 import json
 from fractions import Fraction
 
+from model.verdicts import Verdict
+
+
+def rational(x: Fraction | int) -> int | str:
+    """The one JSON form of an exact rational: an int when whole, else "p/q"."""
+    x = Fraction(x)
+    return int(x) if x.denominator == 1 else f"{x.numerator}/{x.denominator}"
+
 
 def exact(x):
-    """Fractions become ints when whole; half ticks become JSON numbers such as 7.5
-    (exact in binary); any other fraction becomes a string such as "7/3"."""
+    """``x`` with every Fraction as ``rational`` and every Verdict as its word (dicts, lists, tuples walked)."""
+    if isinstance(x, Verdict):
+        return x.word
     if isinstance(x, Fraction):
-        if x.denominator == 1:
-            return int(x)
-        if x.denominator == 2:
-            return x.numerator / 2
-        return f"{x.numerator}/{x.denominator}"
+        return rational(x)
     if isinstance(x, dict):
         return {k: exact(v) for k, v in x.items()}
     if isinstance(x, (list, tuple)):

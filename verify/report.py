@@ -33,7 +33,6 @@ from model.verdicts import Verdict
 from proofs.enumeration import reached
 from proofs.verdict import ENUMERATION, EXPLORATION, STARTS_AS_EXAMPLES, SYNTHESIS, Z3
 
-MAX_TRACE_FILES = 10  # per claim; the count of counterexample starts is always complete
 # The class table's count of starts with a symmetric optimal polygon: the premise of the paper's
 # argument, which is not solvability (verify check --solvability decides that).
 SYM_OPT = ("sym.opt. = starts with an optimal polygon invariant under their symmetries (the paper's premise; "
@@ -90,10 +89,11 @@ def header(res) -> str:
 def ledger_text(res) -> str:
     lines = [header(res), ""]
     w = max(len(c.spec.id) for c in res.claims)
-    lines.append(f"{'claim':<{w}}  {'verdict':<8} {'starts':>6}  {'decided by':<30} statement")
+    hw = max(30, *(len(_how(c)) + 1 for c in res.claims))  # the widest "decided by" keeps a space before the statement
+    lines.append(f"{'claim':<{w}}  {'verdict':<8} {'starts':>6}  {'decided by':<{hw}} statement")
     for c in res.claims:
         cex = c.counterexamples
-        lines.append(f"{c.spec.id:<{w}}  {c.verdict.word:<8} {cex if cex else '':>6}  {_how(c):<30} {c.spec.statement}")
+        lines.append(f"{c.spec.id:<{w}}  {c.verdict.word:<8} {cex if cex else '':>6}  {_how(c):<{hw}} {c.spec.statement}")
     lines.append("")
     lines.append("scopes: enum = every start of the sweep; explore = every adversarial execution of every start of "
                  "the claim's classes; z3 = every real configuration of n robots; synth = every algorithm, as a decision\n"
@@ -305,15 +305,18 @@ def write_report(res, out_dir: str, argv: list[str]) -> dict:
                "by two on twice the ticks. Tables (`--algorithm table:FILE`) and certificates (`verify synthesize "
                "--recheck FILE`) are in `synthesis/`.", "", "```", synthesis_text(decision_json(res.solvability)), "```", ""]
     written_traces: dict[str, str] = {}
+
+    def _trace_file(tr: dict) -> str:
+        """The trace's file in counterexamples/ (written once), relative to the report."""
+        name = trace_filename(tr)  # a ladder's witness is on its rung's ticks, from the scaled start
+        if name not in written_traces:
+            _write(os.path.join(cex_dir, name), json.dumps(tr, indent=1) + "\n")
+            written_traces[name] = os.path.relpath(os.path.join(cex_dir, name), out_dir)
+        return written_traces[name]
+
     for c in res.claims:
-        files = []
-        for (pos, prop, tr) in c.traces[:MAX_TRACE_FILES]:
-            name = trace_filename(tr)  # a ladder's witness is on its rung's ticks, from the scaled start
-            path = os.path.join(cex_dir, name)
-            if name not in written_traces:
-                _write(path, json.dumps(tr, indent=1) + "\n")
-                written_traces[name] = path
-            files.append(os.path.relpath(path, out_dir))
+        # every (start, property) the claim's exploration refutes has its trace
+        files = list(dict.fromkeys(_trace_file(tr) for (pos, prop, tr) in c.traces))
         witness = witnessed_by = None
         for m in c.methods:
             if m.verdict is Verdict.REFUTED and m.examples and m.method not in STARTS_AS_EXAMPLES:
@@ -370,7 +373,9 @@ def write_report(res, out_dir: str, argv: list[str]) -> dict:
         for s in sweep.starts:
             cls = res.classifications[s.positions].subclass if domain == "circle" else "segment"
             entry = {"domain": domain, "positions": list(s.positions), "class": cls, "states": s.states,
-                     "transitions": s.transitions, "complete": s.complete, "verdicts": dict(s.verdicts)}
+                     "transitions": s.transitions, "complete": s.complete, "verdicts": dict(s.verdicts),
+                     # one trace per violated property (a ladder's: its witness rung's), beside the report
+                     "traces": {prop: _trace_file(tr) for prop, tr in s.traces}}
             if domain == "circle":
                 # one entry per rung, the first included: without a ladder, the one grid
                 explored = rungs[s.positions].results if s.positions in rungs else (s,)
