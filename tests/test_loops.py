@@ -12,6 +12,7 @@ from model.algorithms.registry import Algorithm, get_algorithm
 from model.algorithms.table import DecisionTable, regular_polygon, table_from_json, tabulate
 from model.errors import InputError
 from scheduler_explorer.explorer import ExploreSettings, explore_start, explore_with
+from scheduler_explorer.properties import PROPERTY_NAMES
 from scheduler_explorer.oracle import CachedOracle, DomainSpec
 from scheduler_explorer.semantics import AsyncCodec, Semantics, successors
 from scheduler_explorer.settings import numba_available
@@ -128,9 +129,11 @@ def test_a_table_file_runs_from_the_command_line(tmp_path):
     assert code == ref == 1 and err.getvalue() == ""
 
     def verdicts(text):  # the property lines without the trace paths, which differ
-        return [ln.split("  [")[0] for ln in text.splitlines() if ln.startswith("  ")]
+        return [ln.split("  [")[0] for ln in text.splitlines() if ln.split()[:1] and ln.split()[0] in PROPERTY_NAMES]
 
     assert len(verdicts(out.getvalue())) == 5 and verdicts(out.getvalue()) == verdicts(ref_out.getvalue())
+    # the same runs, but what they cover differs: a table belongs to its grid
+    assert "this grid only" in out.getvalue() and "this grid only" not in ref_out.getvalue()
 
 
 @pytest.mark.parametrize("data, words", [
