@@ -341,3 +341,40 @@ def test_every_ledger_row_keeps_the_statement_column(tmp_path):
     assert any(r.startswith("thm-main ") for r in rows)
     for r in rows:
         assert r[col - 1] == " " and r[col] != " ", r
+
+
+# --- item 5: verify check --properties ---------------------------------------------------------------
+
+def test_check_properties_decides_the_explored_claims_by_those_asked_only(tmp_path):
+    import io
+    import json as _json
+
+    from verify.cli import main as _main
+
+    out, err = io.StringIO(), io.StringIO()
+    # 4 @ 16 refutes min_sum, target_invariance and terminates on some starts, never collision_free
+    rc = _main(["check", "--n", "4", "--no-proofs", "--quiet", "--properties", "collision_free,reaches_optimum",
+                "--out", str(tmp_path / "r")], out, err)
+    rows = {c["id"]: c for c in _json.loads((tmp_path / "r" / "report.json").read_text())["claims"]}
+    # obs-02 needs all but target_invariance: the two asked hold, so it is no answer, and says why
+    assert rows["obs-02"]["verdict"] == "UNKNOWN"
+    assert any("not asked: --properties leaves out min_sum, terminates" in m["note"]
+               for m in rows["obs-02"]["methods"] if m["method"] == "exploration"), rows["obs-02"]
+    # l-8 needs target_invariance only, which was not asked
+    assert rows["l-8"]["verdict"] == "UNKNOWN"
+    # the enumeration rows are decided as ever, and refute r-2 and the premises at n = 4: exit 1
+    assert rows["r-2"]["verdict"] == "REFUTED" and rc == 1, err.getvalue()
+    assert "--properties collision_free,reaches_optimum" in (tmp_path / "r" / "run.txt").read_text()
+
+
+def test_check_properties_leaves_the_exit_code_to_the_claims_asked(tmp_path):
+    import io
+
+    from verify.cli import main as _main
+
+    out, err = io.StringIO(), io.StringIO()
+    # n = 3 refutes nothing; with only collision_free asked every claim that needs more is not asked
+    rc = _main(["check", "--n", "3", "--no-proofs", "--quiet", "--properties", "collision_free",
+                "--out", str(tmp_path / "r")], out, err)
+    assert rc == 0, out.getvalue()
+    assert "UNKNOWN" in out.getvalue()  # the rows left unasked are shown, not hidden

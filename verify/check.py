@@ -23,6 +23,7 @@ from proofs.verdict import ENUMERATION, EXPLORATION, SYNTHESIS, Z3, ClaimResult
 from scheduler_explorer.explorer import ExploreSettings
 from scheduler_explorer.ladder import Ladder, check_ladder, run_ladder
 from scheduler_explorer.parallel import end_pool, ignore_sigint
+from scheduler_explorer.properties import PROPERTY_NAMES
 from scheduler_explorer.sweep import SweepResult, run_sweep
 from verify.common import trace_filename
 from verify.real_circle import recheck_real
@@ -138,6 +139,7 @@ class CheckResult:
     # continuous semantics and found the violation (True) or not (False), by ``verify.common.trace_filename``; a
     # trace absent here was not re-checked, and the report does not say it was (``model.scope.Scope.rechecked_real``).
     rechecked_real: dict = field(default_factory=dict)
+    properties: tuple[str, ...] = PROPERTY_NAMES  # the explorer's properties asked (``--properties``)
 
     def real_scope(self, rechecked: bool | None = None) -> Scope:
         """What the explored verdicts cover on the real circle (``model.scope``)."""
@@ -230,18 +232,21 @@ def split_jobs(jobs: int, proofs: bool) -> tuple[int, int]:
 
 def run_check(n: int, ticks: int, segment_length: int, settings: ExploreSettings, *, jobs: int = 1,
               proofs: bool = True, timeout: float = 60.0, progress=None, mapper_factory=None,
-              solvability: float | None = None, synthesis_progress=None, ladder: int = 1) -> CheckResult:
+              solvability: float | None = None, synthesis_progress=None, ladder: int = 1,
+              properties: tuple[str, ...] = PROPERTY_NAMES) -> CheckResult:
     """``solvability``: also decide every start's solvability (``verify synthesize``) with this many seconds
     per problem; ``synthesis_progress(text)`` hears what it decides.  ``ladder``: K, the circle's starts also
     explored scaled by k on k·ticks for k = 2..K (``scheduler_explorer.ladder``), each rung a sweep with its
-    progress labelled ``circle@TICKS``; the ledger decides each start by its combined verdict."""
+    progress labelled ``circle@TICKS``; the ledger decides each start by its combined verdict.
+    ``properties``: the explorer's properties asked (``--properties``); a row that needs another one is
+    refuted by those asked or left UNKNOWN, and is not asked (``LedgerRow.asked``)."""
     table = settings.algorithm.table
     if table is not None:
         table.check_grid(n, ticks)
     check_ladder(ladder, settings)
     if ladder > 1 and solvability is not None:
         raise InputError(LADDER_NO_SOLVABILITY)
-    res = CheckResult(n, ticks, segment_length, settings, rungs=ladder)
+    res = CheckResult(n, ticks, segment_length, settings, rungs=ladder, properties=tuple(properties))
     t0 = time.perf_counter()
     # The solver runs in worker processes (its share of --jobs, ``split_jobs``) while this one explores;
     # with --jobs 1 it starts after the exploration, so that one process is busy at a time.
@@ -388,8 +393,13 @@ def decide_claims(res: CheckResult, proofs: bool) -> list[LedgerRow]:
                                enumeration_ticks=res.ticks if spec.enumeration == "circle" else None,
                                segment_length=res.segment_length if "segment" in (spec.enumeration, *spec.classes) else None,
                                synthesis_ticks=(res.ticks, 2 * res.ticks) if spec.synthesis or spec.parts else ())
-        out.append(LedgerRow(spec, tuple(methods), tuple(traces), real))
+        out.append(LedgerRow(spec, tuple(methods), tuple(traces), real, asked=not not_asked(res, spec)))
     return out
+
+
+def not_asked(res: CheckResult, spec) -> list[str]:
+    """The explorer's properties this claim needs that ``--properties`` left out."""
+    return [p for p in spec.properties if p not in res.properties] if spec.classes else []
 
 
 def _real_circle(res: CheckResult, spec, m: ClaimResult, traces) -> str | None:
@@ -461,14 +471,15 @@ def _explored(res: CheckResult, spec) -> tuple[ClaimResult, list]:
             starts.append(s)
         elif res.classifications[s.positions].subclass in spec.classes:
             starts.append(s)
+    asked = [p for p in spec.properties if p in res.properties]
     bad, unknown, off_grid, traces = [], 0, 0, []
     for s in starts:
         # A sweep's per-property verdicts are the explorer's words, which are the Verdict values.
-        vs = [Verdict(s.verdict(p)) for p in spec.properties]
+        vs = [Verdict(s.verdict(p)) for p in asked]
         if Verdict.REFUTED in vs:
             bad.append(list(s.positions))
             for prop, tr in s.traces:
-                if prop in spec.properties:
+                if prop in asked:
                     traces.append((s.positions, prop, tr))
         elif Verdict.UNKNOWN in vs and s.off_grid:
             off_grid += 1
@@ -476,14 +487,16 @@ def _explored(res: CheckResult, spec) -> tuple[ClaimResult, list]:
             unknown += 1
     total = (res.circle_total if domain == "circle" else res.segment_total).exact
     incomplete = _stopped_early(sweep, total)
-    verdict = Verdict.REFUTED if bad else (Verdict.UNKNOWN if unknown or off_grid or incomplete else Verdict.HOLDS)
-    note = ""
+    left_out = not_asked(res, spec)
+    verdict = Verdict.REFUTED if bad else (Verdict.UNKNOWN if unknown or off_grid or incomplete or left_out
+                                           else Verdict.HOLDS)
+    note = f"not asked: --properties leaves out {', '.join(left_out)}" if left_out and not bad else ""
     # No start of the classes in a sweep that stopped early says nothing about the classes at this n.
     vacuous = None if incomplete and not starts else not starts
     if incomplete:
-        note = enumeration.interrupted_reason(len(sweep.starts), total, len(starts), f"in {'/'.join(spec.classes)}")
+        note = (note + "; " if note else "") + enumeration.interrupted_reason(len(sweep.starts), total, len(starts), f"in {'/'.join(spec.classes)}")
     elif not starts:
-        note = "vacuous: no start of these classes at this n and tick count"
+        note = (note + "; " if note else "") + "vacuous: no start of these classes at this n and tick count"
     if unknown:
         note = (note + "; " if note else "") + f"{unknown} start(s) hit the state bound"
     if off_grid:
@@ -491,7 +504,7 @@ def _explored(res: CheckResult, spec) -> tuple[ClaimResult, list]:
     if domain == "circle" and res.ladder is not None and res.ladder.interrupted:
         note = (note + "; " if note else "") + "interrupted: not every start was explored on every rung"
     scope = (f"{_scope(res, domain)}, every execution of {len(starts)} start(s) in {'/'.join(spec.classes)}, "
-             f"properties {', '.join(spec.properties)}, algorithm {res.settings.algorithm.name}")
+             f"properties {', '.join(asked) or 'none asked'}, algorithm {res.settings.algorithm.name}")
     # the coarsest grid's witnesses first (a ladder's finer rungs come after), then the shortest
     traces.sort(key=lambda t: (t[2]["ticks"], len(t[2]["steps"]), t[0], t[1]))
     return _method(res, spec, EXPLORATION, verdict, scope, note, len(bad), bad[:MAX_EXAMPLES], vacuous), traces

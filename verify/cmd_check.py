@@ -13,7 +13,8 @@ from model.verdicts import WORDS, Verdict
 from scheduler_explorer.explorer import DEFAULT_MAX_STATES
 from scheduler_explorer.settings import choose_loop
 from scheduler_explorer.sweep import KernelNote
-from verify.args import algorithm_names, positive_int, positive_seconds, robot_count
+from scheduler_explorer.properties import PROPERTY_NAMES
+from verify.args import algorithm_names, positive_int, positive_seconds, property_list, robot_count
 from scheduler_explorer.ladder import check_ladder
 from verify.check import (
     LADDER_NO_SOLVABILITY, MAX_STARTS, Count, Z3Progress, default_segment_length, default_ticks, estimate_work, run_check,
@@ -38,8 +39,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
         description="Checks every claim of the paper for n robots: every start on the circle (and segment) is "
                     "classified and explored under the scheduler, and the Z3 claims are run. Prints the claims "
                     "ledger and writes a report directory.",
-        epilog="exit codes: 0 every claim holds (or, with --expect, every verdict is as expected), 1 otherwise, "
-               "2 bad usage or input")
+        epilog="exit codes: 0 every claim holds (or, with --expect, every verdict is as expected; with --properties, "
+               "every claim whose properties were all asked), 1 otherwise, 2 bad usage or input")
     p.add_argument("--n", type=robot_count, required=True, help="number of robots (at least 2)")
     p.add_argument("--ticks", type=positive_int, help="ticks of the circle (default 4n)")
     p.add_argument("--segment-length", type=positive_int, help="length of the segment (default 2n)")
@@ -62,6 +63,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
                         "... solvable:I6, and thm-main's impossibility half; tables and certificates in OUT/synthesis/")
     p.add_argument("--synthesis-timeout", type=positive_seconds, default=120.0, metavar="S",
                    help="with --solvability: seconds per synthesis problem (default 120)")
+    p.add_argument("--properties", type=property_list, default=PROPERTY_NAMES, metavar="P,P",
+                   help="only these explorer properties decide the explored claims (default all); a claim that "
+                        "needs another one is refuted by those asked or UNKNOWN, and leaves the exit code alone")
     p.add_argument("--ladder", type=positive_int, default=1, metavar="K",
                    help="also explore every circle start scaled by k onto k*M ticks, k = 2..K (the refinement ladder, "
                         "docs/real-circle.md): verdicts per rung in report.json, stability in the ledger; default 1, none")
@@ -284,7 +288,7 @@ def _run_compare(args, out, err, n: int, ticks: int, seg: int, names: list[str])
     if mappers is not None and any(choose_loop(s, n, ticks) == "numba" for s in settings):
         progress.warm_kernel("circle")  # as run does: once here, not in every worker
     cmp = run_compare(n, ticks, seg, settings, jobs=args.jobs, proofs=not args.no_proofs, timeout=args.timeout,
-                      progress=progress, mapper_factory=mappers)
+                      progress=progress, mapper_factory=mappers, properties=args.properties)
     progress.end()
     # The options are the first algorithm's; the repaired one takes none, so the others' are the defaults.
     resolved = _resolved(args, n, ticks, seg, settings[0], ",".join(names))
@@ -343,7 +347,7 @@ def run(args, out, err) -> int:
     res = run_check(n, ticks, seg, settings, jobs=args.jobs, proofs=not args.no_proofs, timeout=args.timeout,
                     progress=progress, mapper_factory=mappers,
                     solvability=args.synthesis_timeout if args.solvability else None, synthesis_progress=note,
-                    ladder=args.ladder)
+                    ladder=args.ladder, properties=args.properties)
     progress.end()
     resolved = (["check", "--n", str(n), "--ticks", str(ticks), "--segment-length", str(seg), "--scheduler", settings.scheduler,
                  "--delta", str(settings.delta), "--algorithm", settings.algorithm.name]
@@ -355,6 +359,8 @@ def run(args, out, err) -> int:
         resolved += ["--solvability", "--synthesis-timeout", str(args.synthesis_timeout)]
     if args.ladder > 1:
         resolved += ["--ladder", str(args.ladder)]
+    if args.properties != PROPERTY_NAMES:
+        resolved += ["--properties", ",".join(args.properties)]
     try:
         if res.solvability is not None:
             write_decision(res.solvability, os.path.join(args.out, "synthesis"))
@@ -385,4 +391,4 @@ def run(args, out, err) -> int:
         for cid in missing:
             print(f"expectation differs: {cid}: expected {expect[cid].word}, not checked", file=err)
         return 0 if not diffs and not missing and not res.interrupted else 1
-    return 0 if all(c.verdict is Verdict.HOLDS for c in res.claims) and not res.interrupted else 1
+    return 0 if all(c.verdict is Verdict.HOLDS for c in res.claims if c.asked) and not res.interrupted else 1

@@ -34,6 +34,7 @@ class LedgerRow:
     # What the exploration's verdict covers on the real circle (``model.scope``); None for a row explored on the
     # segment or not explored at all
     real_circle: str | None = None
+    asked: bool = True  # False: ``--properties`` left out a property the claim needs, so its verdict is no answer
 
     @property
     def verdict(self) -> Verdict:
