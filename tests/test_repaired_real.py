@@ -56,6 +56,41 @@ def test_a_half_tick_target_stays_exact_and_is_reported_off_the_grid():
     assert s.off_grid is None and solved(s)
 
 
+def test_the_lookahead_samples_every_breakpoint_and_every_open_piece():
+    # robot 0 of 0,2,12,18 @ 32 going back to 27 on {3, 11, 19, 27}: it meets a multiple of 1/8 from
+    # another robot or from the polygon after 1, 2, 4 and 5 ticks
+    pos = _turns(32, (0, 2, 12, 18))
+    ts = R.path_samples(pos, 0, -1, Fraction(5, 32), Fraction(3, 32))
+    assert [t * 32 for t in ts] == [Fraction(1, 2), 1, Fraction(3, 2), 2, 3, 4, Fraction(9, 2), 5]
+
+
+def test_the_snapshot_is_decided_by_the_checked_rule():
+    # robot 1 of 0,5,14,20 @ 32 stopped halfway to 6: the ranking alone reads 0,5.5,14,20 as robot 0's
+    # partial move out of a mirror pair and sends it to another polygon, a move the checked rule
+    # rejects; the checked rule goes on with robot 1's move, so that move is consistent
+    snap = _turns(32, (0, Fraction(11, 2), 14, 20))
+    assert R.plan(snap, False).theta == Fraction(23, 128)
+    hyp = frozenset({(Fraction(6, 32), 1, Fraction(6, 32))})
+    assert [(mv.robot, mv.target) for mv in R.plan(snap, True, hyp).moves] == [(1, Fraction(6, 32))]
+    assert R.plan(_turns(32, (0, 5, 14, 20))).moves != ()
+
+
+def test_a_move_under_the_hypothesis_is_accepted_without_looking_again():
+    pos = _turns(32, (0, 5, 14, 20))
+    mv = R.RMove(1, Fraction(6, 32), 1, Fraction(1, 32))
+    q = Fraction(6, 32)
+    assert R._consistent(pos, q, d_star(pos), mv, frozenset({(mv.target, mv.direction, q)}))
+
+
+@pytest.mark.parametrize("start", [(0, 2, 12, 18), (0, 2, 14, 18)])
+def test_the_lookahead_runs_of_issue_25_are_solved_on_32_ticks(start):
+    # 0,1,6,9 and 0,1,7,9 @ 16: with only the first sample checked, robot 0 of the first was stopped
+    # at 30 and a later Look of robot 1 chose another polygon (min_sum), and robot 1 of the second
+    # committed to 6 after heading for 5 (target_invariance)
+    s = run_sweep(4, 32, ExploreSettings(ALG), starts=[start], with_traces=False).starts[0]
+    assert s.off_grid is None and solved(s)
+
+
 @pytest.mark.parametrize("xs", [(0, 1, 4, 12), (0, 1, 3, 11), (0, 2, 5, 13), (0, 1, 6, 7)])
 def test_the_optimal_set_is_exact_points_and_flat_intervals(xs):
     # checked against the cost itself on a sample eight times finer than the grid of the positions

@@ -20,8 +20,10 @@ The tick notions of ``repaired`` and what replaces each (the arguments are in th
   symmetric subsets of their box of partial progress, by exact linear algebra (``repaired_boxes``);
 * "moved back k free ticks" (trail, catch-up) -> moved back by a real t, with the last t where the cost
   rises at the full rate found from the cost's linear pieces;
-* "the snapshot after the first tick" (lookahead) -> the plan at the first sample point of the path:
-  the breakpoints of the path (``path_events``) and one interior point of each open piece between them.
+* "the snapshot after the first tick" (lookahead) -> the decision at every sample point of the path:
+  its breakpoints (``path_events``) and the midpoint of each open piece between them, each decided by
+  the checked rule under the hypothesis that the move being checked is consistent (``plan``), so that
+  the chain of lookaheads ends.
 """
 
 from __future__ import annotations
@@ -126,14 +128,15 @@ def path_events(pos, j: int, d: int, dist: Fraction, theta: Fraction) -> list[Fr
     return sorted(ts)
 
 
-def first_sample(pos, j: int, d: int, dist: Fraction, theta: Fraction) -> Fraction:
-    """Where the lookahead looks: the midpoint of the first open piece when the robot stands on a
-    breakpoint, else the first breakpoint ahead (the open piece it stands in is the snapshot itself)."""
-    ev = path_events(pos, j, d, dist, theta)
-    ahead = [t for t in ev if t > 0]
-    if not ahead:
-        return dist
-    return ahead[0] / 2 if ev and ev[0] == 0 else ahead[0]
+def path_samples(pos, j: int, d: int, dist: Fraction, theta: Fraction) -> list[Fraction]:
+    """Where the lookahead looks (distances t in (0, dist]): every breakpoint of the path ahead
+    (``path_events``, the arrival included) and the midpoint of every open piece between two.  The
+    adversary can stop the robot at any of them, so each snapshot is checked, not the first alone: a
+    plan that holds after the first breakpoint can change at the second (0,2,12,18 @ 32)."""
+    ev = sorted(set(path_events(pos, j, d, dist, theta)) | {Fraction(0), dist})
+    out = set(ev[1:])
+    out.update((a + b) / 2 for a, b in zip(ev, ev[1:]))
+    return sorted(out)
 
 
 def family(pos, group) -> dict[Fraction, frozenset[int]]:
@@ -375,23 +378,31 @@ def _fits(p2, theta, c, moves, ks) -> bool:
     return len(left) < 2 or together(srt, theta, c, tuple(left.values()))
 
 
-def plan(pos: tuple[Fraction, ...], checked: bool = True) -> RPlan:
+def plan(pos: tuple[Fraction, ...], checked: bool = True, assumed: frozenset = frozenset()) -> RPlan:
     """The decision for every robot of the configuration ``pos`` (sorted fractions of a turn).
 
-    ``checked=False`` is the ranking alone (rule 4 skipped): what the lookahead compares a snapshot
-    with.  Looking ahead with the checked rule itself does not end on the real circle: two robots that
-    approach a position pinned by each other look ahead at ever closer points (0,1,2.5,14.5 @ 16
-    without end), where on ticks the tick bounded the chain."""
+    ``checked=False`` is the ranking alone (rule 4 skipped).  ``assumed`` is the lookahead's
+    hypothesis: the moves (target, direction, polygon) whose consistency is being checked further up
+    the chain, taken as consistent here.  Without it the checked rule does not end on the real circle:
+    the snapshot's continuation of the move is checked at snapshots ever closer to the next breakpoint,
+    and two robots that approach a position pinned by each other look at each other's ever closer
+    points (0,1,2.5,14.5 @ 16); with it every step of the chain adds a move to the hypothesis, and
+    a chain that comes back to a move it is checking accepts it (coinductively, as a bisimulation check
+    does; the rule is not monotone, so nothing proves this is a greatest fixed point).  The robot's own
+    decision is the one with no hypothesis."""
     cpos, alpha, i0 = canonical_rotation(pos)
-    p = _plan_at(cpos, checked)
     n = len(pos)
-    return RPlan(p.routine, None if p.theta is None else (p.theta + alpha) % Fraction(1, n),
+    side = Fraction(1, n)
+    # the hypothesis only matters to the checked rule; dropping it otherwise keeps one cache entry
+    ca = frozenset(((t - alpha) % ONE, d, (q - alpha) % side) for t, d, q in assumed if checked)
+    p = _plan_at(cpos, checked, ca)
+    return RPlan(p.routine, None if p.theta is None else (p.theta + alpha) % side,
                  tuple(RMove((mv.robot + i0) % n, (mv.target + alpha) % ONE, mv.direction, mv.distance)
                        for mv in p.moves))
 
 
 @functools.lru_cache(maxsize=1 << 16)
-def _plan_at(pos: tuple[Fraction, ...], checked: bool) -> RPlan:
+def _plan_at(pos: tuple[Fraction, ...], checked: bool, assumed: frozenset = frozenset()) -> RPlan:
     n = len(pos)
     side = Fraction(1, n)
     if all((pos[(i + 1) % n] - pos[i]) % ONE == side for i in range(n)):
@@ -418,7 +429,7 @@ def _plan_at(pos: tuple[Fraction, ...], checked: bool) -> RPlan:
             ranked.append((key, sig, (fv[mv.robot], -mv.direction), q, left, mv))
     ranked.sort(key=lambda r: r[:3])
     for rank, sig, _, q, left, mv in ranked:
-        if checked and left != (0, 1) and not _consistent(pos, q, best, mv):
+        if checked and left != (0, 1) and not _consistent(pos, q, best, mv, assumed):
             continue
         moves = {}
         for r2, s2, _, q2, _, mv2 in ranked:
@@ -430,16 +441,31 @@ def _plan_at(pos: tuple[Fraction, ...], checked: bool) -> RPlan:
     return RPlan("stop:no-candidate", None, ())
 
 
-def _consistent(pos, q, best, mv: RMove) -> bool:
-    """Rule 4 on real positions: the snapshot at the first sample point of the path fixes the polygon
-    again and moves the robot on, or leaves it and moves others that are safe with the rest of its move."""
+# How many moves the lookahead's hypothesis may hold: a chain longer than that compares its last
+# snapshot with the ranking alone, which bounds the work (each step multiplies it by the samples).
+DEPTH = 3
+
+
+def _consistent(pos, q, best, mv: RMove, assumed: frozenset = frozenset()) -> bool:
+    """Rule 4 on real positions: at every sample point of the path (``path_samples``) the decision of
+    the snapshot fixes the polygon again and moves the robot on, or leaves it and moves others that are
+    safe with the rest of its move.  The snapshot is decided by the checked rule under the hypothesis
+    that this move is consistent (``plan``)."""
+    key = (mv.target, mv.direction, q)
+    if key in assumed:
+        return True
+    hyp = assumed | {key}
+    return all(_snapshot_fits(pos, q, best, mv, t, hyp)
+               for t in path_samples(pos, mv.robot, mv.direction, mv.distance, q))
+
+
+def _snapshot_fits(pos, q, best, mv: RMove, t: Fraction, hyp: frozenset) -> bool:
     n = len(pos)
-    t = first_sample(pos, mv.robot, mv.direction, mv.distance, q)
     y = (pos[mv.robot] + mv.direction * t) % ONE
     after = tuple(sorted(moved(pos, mv.robot, y)))
     if after == tuple(sorted(vertices(q, n))):
         return True
-    nxt = plan(after, False)
+    nxt = plan(after, len(hyp) <= DEPTH, hyp)
     if nxt.routine != ROUTINE or nxt.theta != q:
         return False
     if t == mv.distance:
