@@ -1,21 +1,22 @@
 """Benchmark of the symbolic explorer on the real circle (docs/continuous.md): states, pieces, time, memory.
 
-Run: python bench/bench_continuous.py [--n3] [--n4] [--seconds S]
-  --n3  every start of 3 robots as one region (the simplex of gaps), decision pieces computed once
-  --n4  the seven I1'' starts of 4 @ 16 whose min_sum holds on 16 ticks and fails on 32, each searched
-        until its first min_sum violation, whose witness is re-executed exactly
+Run: python bench/bench_continuous.py [--n3] [--n4] [--hold START ...] [--seconds S]
+  --n3    every start of 3 robots as one region (the simplex of gaps), decision pieces computed once,
+          searched to its fixpoint (all three properties decided)
+  --n4    the seven I1'' starts of 4 @ 16 whose min_sum holds on 16 ticks and fails on 32, each searched
+          until it has both a min_sum violation and a deadlock (or the bound); every witness re-executed
+  --hold  4 @ 16 starts (comma-separated ticks) searched towards their fixpoint, bounded by --seconds
+With no option: --n3 and --n4.  Each job runs in a fresh process, so its peak memory is its own.
 Wall times are upper bounds on a shared machine.
 """
 
 from __future__ import annotations
 
 import argparse
+import multiprocessing
+import resource
 import sys
 import time
-import resource
-
-from model.algorithms.registry import get_algorithm
-from scheduler_explorer.symbolic_verdicts import all_starts, decide, gaps_of, point_region
 
 N4_STARTS = ((0, 1, 2, 4), (0, 1, 2, 5), (0, 1, 2, 6), (0, 1, 3, 12), (0, 1, 3, 13), (0, 1, 4, 12), (0, 3, 6, 10))
 
@@ -23,33 +24,55 @@ N4_STARTS = ((0, 1, 2, 4), (0, 1, 2, 5), (0, 1, 2, 6), (0, 1, 3, 12), (0, 1, 3, 
 def line(label, res, seconds, peak) -> str:
     st = res.stats
     verdicts = " ".join(f"{k}={v}" for k, v in res.verdicts.items())
-    wit = "; ".join(f"{k}: {len(w.steps)} steps, delta <= {w.delta}, replayed {w.replayed}" for k, w in res.witnesses.items())
+    wit = "; ".join(f"{k}: {len(w.steps)} steps, delta <= {w.delta}, replayed {w.replayed}"
+                    for k, w in res.witnesses.items())
     return (f"{label}: {'fixpoint' if res.search.complete else 'stopped'} states={st['states']} "
             f"look_pieces={st['look_pieces']} subsumed={st['subsumed']} checks={st['checks']} "
-            f"time={seconds:.1f}s max_rss={peak / 2**20:.0f}MiB | {verdicts} | {wit}")
+            f"time={seconds:.1f}s max_rss={peak / 2**20:.0f}MiB look_cycle={res.search.look_cycle()} "
+            f"| {verdicts} | {wit}")
+
+
+def job(spec) -> str:
+    """One measurement, in its own process (peak memory is the process's)."""
+    from model.algorithms.registry import get_algorithm
+    from scheduler_explorer.symbolic_verdicts import all_starts, decide, gaps_of, point_region
+
+    label, n, start, seconds, stop_all = spec
+    region = all_starts(n) if start is None else point_region(n, gaps_of(16, start))
+    table = "global" if start is None else None
+    t = time.perf_counter()
+    try:
+        res = decide(get_algorithm("paper"), n, region, label, max_states=20_000, seconds=seconds, table=table,
+                     stop_all=stop_all)
+    except AssertionError as e:  # a witness that does not replay: a defect of the search, reported as such
+        return f"{label}: DEFECT after {time.perf_counter() - t:.1f}s: {e}"
+    dt = time.perf_counter() - t
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    if table == "global":
+        label += f" (pieces: {res.stats.get('table_pieces')})"
+    return line(label, res, dt, peak)
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--n3", action="store_true")
     ap.add_argument("--n4", action="store_true")
-    ap.add_argument("--seconds", type=float, default=3600)
+    ap.add_argument("--hold", nargs="*", default=[], metavar="START")
+    ap.add_argument("--seconds", type=float, default=3600, help="bound per job")
     a = ap.parse_args(argv)
-    alg = get_algorithm("paper")
     jobs = []
-    if a.n3 or not a.n4:
-        jobs.append(("3: every start", 3, all_starts(3), "global", ()))
-    if a.n4 or not a.n3:
+    if a.n3 or not (a.n4 or a.hold):
+        jobs.append(("3: every start", 3, None, a.seconds, ()))
+    if a.n4 or not (a.n3 or a.hold):
         for s in N4_STARTS:
-            jobs.append((f"4: {','.join(map(str, s))} @ 16", 4, point_region(4, gaps_of(16, s)), None, ("min_sum",)))
-    for label, n, region, table, stop_on in jobs:
-        t = time.perf_counter()
-        res = decide(alg, n, region, label, max_states=20_000, seconds=a.seconds, table=table, stop_on=stop_on)
-        dt = time.perf_counter() - t
-        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024  # the process's peak so far
-        if table == "global":
-            label += f" (pieces: {res.stats.get('table_pieces')})"
-        print(line(label, res, dt, peak), flush=True)
+            jobs.append((f"4: {','.join(map(str, s))} @ 16", 4, s, a.seconds, ("min_sum", "terminates")))
+    for h in a.hold:
+        s = tuple(int(x) for x in h.split(","))
+        jobs.append((f"4: {h} @ 16", 4, s, a.seconds, ()))
+    ctx = multiprocessing.get_context("spawn")
+    for spec in jobs:
+        with ctx.Pool(1) as pool:
+            print(pool.apply(job, (spec,)), flush=True)
     return 0
 
 

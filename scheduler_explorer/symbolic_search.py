@@ -262,12 +262,13 @@ class GlobalPieces:
 
 
 def search(n: int, region: Poly, max_states: int = 5_000, stop_at_first: bool = False,
-           deadline: float | None = None, table=None, stop_on: tuple = ()) -> SearchResult:
+           deadline: float | None = None, table=None, stop_on: tuple = (), stop_all: tuple = ()) -> SearchResult:
     """The reach set from ``region`` (a polyhedron over the start gaps a_k) and the violations in it.
 
     ``table``: "global" (``GlobalPieces``, or a ``GlobalPieces`` already built), or None for
     ``LocalPieces``.  ``stop_at_first`` / ``stop_on`` (property names) end the search, incomplete, at the
-    first violation (of those properties)."""
+    first violation (of those properties); ``stop_all`` once each of its properties has a violation (so that
+    one run yields a witness of each)."""
     v = Vars(n)
     stats = {"checks": 0, "runs": 0, "look_pieces": 0, "subsumed": 0}
     pc_src = GlobalPieces(v, stats) if table == "global" else table if table is not None else LocalPieces(v, stats)
@@ -302,7 +303,8 @@ def search(n: int, region: Poly, max_states: int = 5_000, stop_at_first: bool = 
         if len(nodes) > max_states or (deadline is not None and time.perf_counter() > deadline):
             complete = False
             break
-        if (stop_at_first and violations) or any(x.prop in stop_on for x in violations):
+        found = {x.prop for x in violations}
+        if (stop_at_first and violations) or found & set(stop_on) or (stop_all and found >= set(stop_all)):
             complete = False
             break
         k = work.pop(0)

@@ -64,10 +64,11 @@ def all_starts(n: int) -> Poly:
 
 
 def decide(alg: Algorithm, n: int, region: Poly, label: str, max_states: int = 5_000,
-           seconds: float | None = None, table=None, stop_on=()) -> ContinuousResult:
+           seconds: float | None = None, table=None, stop_on=(), stop_all=()) -> ContinuousResult:
     check_algorithm(alg)
     deadline = None if seconds is None else time.perf_counter() + seconds
-    res = search(n, region, max_states=max_states, deadline=deadline, table=table, stop_on=tuple(stop_on))
+    res = search(n, region, max_states=max_states, deadline=deadline, table=table, stop_on=tuple(stop_on),
+                 stop_all=tuple(stop_all))
     out = ContinuousResult(n, label, res, {})
     for viol in res.violations:
         if viol.prop in out.witnesses:

@@ -17,7 +17,8 @@ from fractions import Fraction
 import z3
 
 from model.algorithms.real import ONE, RealDecisions
-from scheduler_explorer.continuous import RealStep, apply, check_step, initial_state, make_context, positions_of
+from scheduler_explorer.continuous import (RealStep, all_idle, apply, check_step, initial_state, make_context,
+                                           positions_of)
 from scheduler_explorer.symbolic_linear import frac, zvar
 from scheduler_explorer.symbolic_search import SearchResult, Vars, Violation
 
@@ -125,19 +126,28 @@ def witness(res: SearchResult, viol: Violation, alg) -> Witness:
 
 
 def replay(alg, start, steps, delta, prop) -> str | None:
-    """The property the exact continuous re-execution violates first (ValueError: an illegal step)."""
+    """``prop`` if the exact continuous re-execution violates it, else the property it violates first (None:
+    none; ValueError: an illegal step).
+
+    A safety violation on the way does not end a deadlock's replay: the path to a deadlock may break
+    min_sum first (0,3,6,10 @ 16 does) and is still an execution ending in the deadlock; a collision does
+    end it (the positions after it are no execution)."""
     ctx = make_context(RealDecisions(alg), start, delta)
     state = initial_state(ctx.start)
+    first = None
     for st in steps:
         after, hit, moved = apply(ctx, state, st)
         finding = check_step(ctx, state, st, after, hit, moved)
         state = after
         if finding is not None and finding.prop != "target_invariance":
-            return finding.prop
+            if finding.prop == prop or finding.prop == "collision_free":
+                return finding.prop
+            first = first or finding.prop
     if prop == "terminates":
         pos = tuple(sorted(positions_of(state)))
         n = len(pos)
         uniform = all((pos[(k + 1) % n] - pos[k]) % ONE == Fraction(1, n) for k in range(n))
-        if not uniform and all(None in cs for cs in ctx.decisions.choices(pos)):
+        # a robot still under way is no deadlock: it may arrive at a configuration with a move
+        if all_idle(state) and not uniform and all(None in cs for cs in ctx.decisions.choices(pos)):
             return "terminates"
-    return None
+    return first

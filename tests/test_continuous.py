@@ -132,3 +132,37 @@ def test_cli_continuous():
     assert main(["continuous", "0,1,5", "--ticks", "12"], out, err) == 0
     text = out.getvalue()
     assert "fixpoint" in text and "min_sum" in text
+
+
+def test_stop_when_all_leaves_a_fixpoint_without_violations_complete():
+    """--stop-when-all ends the search only once each property has a violation: with none, it is a fixpoint."""
+    res = decide(PAPER, 3, point_region(3, gaps_of(12, (0, 1, 5))), "t", stop_all=("min_sum", "terminates"))
+    assert res.search.complete and res.verdicts["terminates"] == Verdict.HOLDS
+
+
+@pytest.mark.slow
+def test_n4_start_refuted_on_min_sum_and_terminates_in_one_run():
+    """0,1,2,4 @ 16: one search yields both a min_sum witness and a deadlock, each replayed exactly."""
+    res = decide(PAPER, 4, point_region(4, gaps_of(16, (0, 1, 2, 4))), "t", stop_all=("min_sum", "terminates"))
+    assert not res.search.complete
+    for prop in ("min_sum", "terminates"):
+        assert res.verdicts[prop] == Verdict.REFUTED
+        w = res.witnesses[prop]
+        assert replay(PAPER, w.start, w.steps, w.delta, prop) == prop
+
+
+def test_a_deadlock_reached_through_a_min_sum_violation_replays_as_a_deadlock():
+    """0,3,6,10 @ 16: the search's deadlock witness breaks min_sum on the way (the replay used to stop there
+    and call the witness a defect); it is still an execution ending in a deadlock, and min_sum is reported
+    for the same steps when asked."""
+    from scheduler_explorer.continuous import RealStep
+
+    F = Fraction
+    start = (F(0), F(3, 16), F(3, 8), F(5, 8))
+    steps = (RealStep("look", 1, F(1, 8), -1), RealStep("move", 1, to=F(45, 256)),
+             RealStep("look", 2, F(109, 256), 1), RealStep("move", 1, to=F(1, 8)),
+             RealStep("look", 0, F(7, 8), -1), RealStep("move", 0, to=F(117, 128)), RealStep("stop", 0),
+             RealStep("move", 2, to=F(53, 128)), RealStep("stop", 2))
+    assert replay(PAPER, start, steps, F(3, 256), "terminates") == "terminates"
+    assert replay(PAPER, start, steps, F(3, 256), "min_sum") == "min_sum"
+    assert replay(PAPER, start, steps[:-1], F(3, 256), "terminates") == "min_sum"  # robot 2 still under way

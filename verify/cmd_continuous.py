@@ -24,6 +24,8 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--max-states", type=int, default=5_000, help="symbolic states before UNKNOWN (default 5000)")
     p.add_argument("--seconds", type=float, default=None, help="wall-clock bound before UNKNOWN")
     p.add_argument("--stop-on", default="", help="comma-separated properties whose first violation ends the search")
+    p.add_argument("--stop-when-all", default="", metavar="P,P",
+                   help="comma-separated properties: the search ends once each of them has a violation")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     return p
 
@@ -46,13 +48,18 @@ def _region(args):
     return len(pos), point_region(len(pos), gaps_of(args.ticks, pos)), f"{args.start} @ {args.ticks}", None
 
 
+def _props(text: str, flag: str) -> tuple:
+    out = tuple(x for x in text.split(",") if x)
+    for x in out:
+        if x not in PROPS:
+            raise InputError(f"unknown property {x!r} for {flag} (known: {', '.join(PROPS)})")
+    return out
+
+
 def run(args, out, err) -> int:
     n, region, label, table = _region(args)
-    stop_on = tuple(x for x in args.stop_on.split(",") if x)
-    for x in stop_on:
-        if x not in PROPS:
-            raise InputError(f"unknown property {x!r} for --stop-on (known: {', '.join(PROPS)})")
-    res = decide(get_algorithm("paper"), n, region, label, args.max_states, args.seconds, table, stop_on)
+    stop_on, stop_all = _props(args.stop_on, "--stop-on"), _props(args.stop_when_all, "--stop-when-all")
+    res = decide(get_algorithm("paper"), n, region, label, args.max_states, args.seconds, table, stop_on, stop_all)
     st = res.stats
     if args.json:
         doc = {"start": label, "n": n, "complete": res.search.complete,
