@@ -266,7 +266,12 @@ BASES = {
     "check": [TINY_CHECK, TINY_CHECK + ["--scheduler", "ssync"]],
     "prove": [["prove", "--n", "2", "--claim", "r-1"]],
     "export-promela": [["export-promela", "--ticks", "4", "0,1"]],
+    "synthesize": [["synthesize", "--n", "2", "--ticks", "4", "--no-finer", "--quiet", "--out", "syn"]],
+    "view": [["view", "trace.json", "--out", "page.html"]],
+    # a valid crosscheck compiles SPIN's verifier (seconds): only its faults are drawn (``ALWAYS_FAULTY``)
+    "crosscheck": [["crosscheck", "--ticks", "4", "0,1"]],
 }
+ALWAYS_FAULTY = {"crosscheck"}
 BAD_INT = st.sampled_from(["0", "-1", "x", "", "1.5", "1e3", "--"])
 BAD_TIMEOUT = st.sampled_from(["-1", "0", "nan", "inf", "-0", "x", ""])
 BAD_POSITIONS = st.sampled_from(["0,0", "-1,1", "0,1/0", "0,,1", "abc", "0", "1/2/3", "nan,0", "0,7", "0;1", "-"])
@@ -296,10 +301,15 @@ def corrupted_argv(draw):
                "prove": ["bad --n", "bad --timeout", "smt2 is a file", "bad --claim"],
                "explore": ["bad positions", "out is a file", "graph in a file", "bad --delta", "bad --ticks"],
                "classify": ["bad positions", "bad --ticks"],
-               "export-promela": ["bad positions", "bad --ticks", "output is a folder"]}[cmd]
-    if cmd in ("classify", "prove"):
-        faults = [f for f in faults if f not in ("bad --algorithm", "bad --option", "bad --scheduler")]
-    fault = draw(st.one_of(st.none(), st.sampled_from(faults)))
+               "export-promela": ["bad positions", "bad --ticks", "output is a folder"],
+               "synthesize": ["bad --n", "bad --timeout", "out is a file", "bad --ticks", "bad --delta"],
+               "view": ["bad trace", "out is a file"],
+               "crosscheck": ["bad positions", "bad --ticks", "bad --delta", "keep in a file"]}[cmd]
+    if cmd in ("classify", "prove", "synthesize", "view"):
+        faults = [f for f in faults if f not in ("bad --algorithm", "bad --option")]
+    if cmd in ("classify", "prove", "view"):
+        faults = [f for f in faults if f != "bad --scheduler"]
+    fault = draw(st.sampled_from(faults) if cmd in ALWAYS_FAULTY else st.one_of(st.none(), st.sampled_from(faults)))
     if fault is None:
         return argv, False
     if fault == "unknown option":
@@ -307,7 +317,8 @@ def corrupted_argv(draw):
     elif fault == "missing value":
         argv.append(draw(st.sampled_from({"check": ["--n", "--timeout", "--out", "--expect"], "prove": ["--claim", "--timeout"],
                                           "explore": ["--out", "--graph", "--delta"], "classify": ["--ticks"],
-                                          "export-promela": ["--ticks", "-o"]}[cmd])))
+                                          "export-promela": ["--ticks", "-o"], "synthesize": ["--n", "--out", "--timeout"],
+                                          "view": ["--out"], "crosscheck": ["--ticks", "--keep", "--delta"]}[cmd])))
     elif fault == "bad --algorithm":
         argv = _with(argv, "--algorithm", draw(st.sampled_from(["nope", "", "PAPER", "table:"])))
     elif fault == "bad --option":
@@ -322,7 +333,11 @@ def corrupted_argv(draw):
     elif fault == "ticks not divisible":
         argv = _with(argv, "--ticks", draw(st.sampled_from(["3", "5", "7"])))
     elif fault == "out is a file":
-        argv = _with(argv, "--out", draw(st.sampled_from(["afile", "afile/sub"])))
+        argv = _with(argv, "--out", draw(st.sampled_from(["afile/sub"] if cmd == "view" else ["afile", "afile/sub"])))
+    elif fault == "bad trace":
+        argv[1] = draw(st.sampled_from(["missing.json", "afile", "binary.json", "."]))
+    elif fault == "keep in a file":
+        argv = _with(argv, "--keep", draw(st.sampled_from(["afile", "afile/k"])))
     elif fault == "bad --expect":
         argv = _with(argv, "--expect", draw(st.sampled_from(["missing.json", "afile", "binary.json", "bad.toml", "."])))
     elif fault == "smt2 is a file":
@@ -345,7 +360,15 @@ def workdir(tmp_path, monkeypatch):
     (tmp_path / "afile").write_text("not a folder\n")
     (tmp_path / "binary.json").write_bytes(b"\xff\xfe\x00{")
     (tmp_path / "bad.toml").write_text("[claims\n")
+    (tmp_path / "trace.json").write_text(json.dumps(_a_trace()))
     return tmp_path
+
+
+def _a_trace() -> dict:
+    from model.algorithms.registry import get_algorithm
+    from scheduler_explorer.explorer import ExploreSettings, explore_start
+
+    return explore_start(16, (0, 1, 3, 5), ExploreSettings(get_algorithm("paper"))).trace("min_sum")
 
 
 FUZZ = settings(max_examples=800, deadline=None, derandomize=True, database=None,
