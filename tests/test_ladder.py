@@ -252,7 +252,9 @@ def test_explore_with_a_ladder_text_and_json(tmp_path):
     d = json.loads(out)
     assert [r["ticks"] for r in d["rungs"]] == [16, 32]
     assert d["ladder"]["min_sum"] == {"verdicts": ["HOLDS", "REFUTED"], "combined": "REFUTED", "stable": False,
-                                      "real_circle": refuted_text(scope_of(get_algorithm("paper"), 16, 2), 32)}
+                                      # the 32-tick witness, re-executed on real positions by the simulator
+                                      "real_circle": refuted_text(scope_of(get_algorithm("paper"), 16, 2,
+                                                                           rechecked_real=True), 32)}
     assert d["ladder"]["collision_free"]["stable"] is True
 
 

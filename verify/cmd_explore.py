@@ -21,6 +21,7 @@ from verify.common import (
 from verify.html import explore_html
 from verify.itf import itf_filename, itf_trace
 from verify.jsonout import dumps
+from verify.real_circle import rechecks, reproduces
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
@@ -53,10 +54,13 @@ def _real_circle(settings, ticks: int, K: int, explorations, prop: str) -> str:
     """What the combined verdict of ``prop`` covers on the real circle (``model.scope``)."""
     vs = [Verdict(e.verdict(prop)) for e in explorations]
     v = combined_verdict(vs, K)
-    witness = next((k * ticks for k, w in enumerate(vs, 1) if w is Verdict.REFUTED), None)
+    witness = next((k for k, w in enumerate(vs, 1) if w is Verdict.REFUTED), None)
     reasons = list(dict.fromkeys(r for e in explorations if (r := e.unknown_reason())))
-    return verdict_text(v, scope_of(settings.algorithm, ticks, K, settings.delta, settings.rigid),
-                        witness_ticks=witness, reasons=reasons)
+    rechecked = None
+    if v is Verdict.REFUTED and witness is not None and rechecks(settings):
+        rechecked = reproduces(explorations[witness - 1].trace(prop))
+    return verdict_text(v, scope_of(settings.algorithm, ticks, K, settings.delta, settings.rigid, rechecked),
+                        witness_ticks=None if witness is None else witness * ticks, reasons=reasons)
 
 
 def run(args, out, err) -> int:

@@ -113,15 +113,22 @@ def recheck_real(res) -> dict[str, bool]:
     (``sim_trace.recheck_witness``): trace file name -> whether the violation showed again on real positions.
     A grid-dependent algorithm's witnesses are not executions of the real circle, so none is re-checked."""
     sweep = res.decided_circle
-    if sweep is None or not res.settings.algorithm.grid_independent or res.settings.rigid \
-            or res.settings.scheduler != "async":
+    if sweep is None or not rechecks(res.settings):
         return {}
-    out = {}
-    for s in sweep.starts:
-        for _, tr in s.traces:
-            try:
-                recheck_witness(tr)
-                out[trace_filename(tr)] = True
-            except RecheckError:
-                out[trace_filename(tr)] = False
-    return out
+    return {trace_filename(tr): reproduces(tr) for s in sweep.starts for _, tr in s.traces}
+
+
+def rechecks(settings) -> bool:
+    """Whether the continuous simulator re-executes witnesses of these settings: a grid-independent algorithm,
+    ASYNC and non-rigid on the circle (the semantics it has)."""
+    return (settings.algorithm.grid_independent and settings.domain == "circle" and settings.scheduler == "async"
+            and not settings.rigid)
+
+
+def reproduces(trace: dict) -> bool:
+    """Whether the continuous simulator finds the witness's violation again on real positions."""
+    try:
+        recheck_witness(trace)
+        return True
+    except RecheckError:
+        return False
