@@ -44,10 +44,10 @@ REPAIRED_MEASURED = {
 }
 # repaired is slow on 48 ticks (about 20 s for n = 4) and takes 3 s or more for each n = 5
 SLOW_FOR_DEPENDENT = {(4, 3), (5, 2), (5, 3)}
-# Algorithms on exact real positions: about a minute for every view of n = 4 (16 -> 32 ticks), minutes for
-# n = 5, and one view of 6 robots can take most of a minute (0,1,2,3,4,5 @ 24: about 45 s), where the paper's
-# n = 5 takes under a second.  A cost annotation only: every registered algorithm is tested, these in the
-# slow suite for n >= 4.
+# Algorithms on exact real positions: up to a minute for every view of n = 4 (16 -> 32 ticks), and one view
+# of 6 robots on 24 ticks can take minutes (0,3,5,6,9,14: about 190 s; Hypothesis favours clustered views
+# such as 0,1,2,3,4,5, and 30 examples took 13 minutes), where the paper's n = 5 takes under a second.  A
+# cost annotation only: every registered algorithm is tested, these on n = 3 by default, the rest when slow.
 COSTLY = frozenset({"repaired-real"})
 
 
@@ -90,7 +90,7 @@ def test_every_view_agrees_with_its_refinement(name, n, k):
 _views_6_24 = st.sets(st.integers(1, 23), min_size=5, max_size=5).map(lambda s: CircleView(24, (0, *sorted(s))))
 
 
-@pytest.mark.parametrize("name", [name for name in GRID_INDEPENDENT if name not in COSTLY])
+@pytest.mark.parametrize("name", [name for name in GRID_INDEPENDENT if name not in COSTLY])  # see COSTLY
 @settings(max_examples=200, deadline=None)
 @given(view=_views_6_24, k=st.sampled_from((2, 3)))
 def test_six_robots_agree_with_their_refinement(name, view, k):
@@ -101,9 +101,8 @@ def test_six_robots_agree_with_their_refinement(name, view, k):
 @pytest.mark.parametrize("name", [name for name in GRID_INDEPENDENT if name in COSTLY])
 @pytest.mark.parametrize("n", (5, 6))
 def test_costly_samples_of_five_and_six(name, n):
-    # views drawn uniformly, not by Hypothesis: it favours clustered views such as 0,1,2,3,4,5, most of a
-    # minute each for repaired-real (30 examples took 13 minutes), where a uniform view takes about 0.15 s
-    views = random.Random(4 * n).sample(list(all_views(n, 4 * n)), 60)
+    # views drawn uniformly, not by Hypothesis, which favours clustered views such as 0,1,2,3,4,5 (see COSTLY)
+    views = random.Random(24).sample(list(all_views(n, 4 * n)), 60)
     alg = get_algorithm(name)
     assert [d for i, v in enumerate(views) if (d := compare_view(alg, v, 2 + i % 2)) is not None] == []
 
