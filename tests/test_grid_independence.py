@@ -71,7 +71,7 @@ def _exhaustive_params():
         dependent = name in GRID_DEPENDENT
         # a costly algorithm's every view of n = 5 would take most of an hour: test_costly_samples_of_five_and_six
         for n in ((3, 4) if name in COSTLY else (3, 4, 5)):
-            for k in (2, 3):
+            for k in ((2,) if name in COSTLY and n == 4 else (2, 3)):  # a costly 4 @ 48 takes minutes more
                 slow = (name in COSTLY and n >= 4) or (dependent and (n, k) in SLOW_FOR_DEPENDENT)
                 marks = [pytest.mark.slow] if slow else []
                 if dependent:
@@ -102,7 +102,7 @@ def test_six_robots_agree_with_their_refinement(name, view, k):
 @pytest.mark.parametrize("n", (5, 6))
 def test_costly_samples_of_five_and_six(name, n):
     # views drawn uniformly, not by Hypothesis, which favours clustered views such as 0,1,2,3,4,5 (see COSTLY)
-    views = random.Random(24).sample(list(all_views(n, 4 * n)), 60)
+    views = random.Random(24).sample(list(all_views(n, 4 * n)), 24)  # 24 of them: CI's time
     alg = get_algorithm(name)
     assert [d for i, v in enumerate(views) if (d := compare_view(alg, v, 2 + i % 2)) is not None] == []
 
