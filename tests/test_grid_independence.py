@@ -4,9 +4,9 @@ grid-independent; ``repaired`` is not, and its disagreements are pinned.
 
 Every view of n = 3, 4, 5 on 4n ticks is compared exhaustively with k = 2 and 3 (each view stands for 2m
 configuration decisions: 1,320, 14,560 and 155,040 of them); n = 6 on 24 ticks by Hypothesis.  The costly
-algorithms (``COSTLY``, on exact real positions) run n = 3 by default, n = 4 exhaustively under ``slow``, and
-a uniform sample of 60 views of n = 5 and of n = 6 under ``slow``: every view of n = 5 would take them most
-of an hour.
+algorithms (``COSTLY``, on exact real positions) run n = 3 by default, and under ``slow`` every view of
+n = 4 with k = 2 and a uniform sample of 24 views of n = 5 and of n = 6: every view of n = 5 would take them
+most of an hour.
 """
 
 from __future__ import annotations
