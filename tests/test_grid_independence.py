@@ -4,14 +4,14 @@ grid-independent; ``repaired`` is not, and its disagreements are pinned.
 
 Every view of n = 3, 4, 5 on 4n ticks is compared exhaustively with k = 2 and 3 (each view stands for 2m
 configuration decisions: 1,320, 14,560 and 155,040 of them); n = 6 on 24 ticks by Hypothesis.  The costly
-algorithms (``COSTLY``, on exact real positions) run n = 3 by default, and under ``slow`` every view of
-n = 4 with k = 2 and a uniform sample of 24 views of n = 5; not n = 6, where one view can take minutes.
+algorithms (``COSTLY``, on exact real positions) run n = 3 by default and n = 4, 5 under ``slow`` (every view
+of n = 5: 11.6 s with k = 2, 1.7 s with k = 3); not n = 6, where one view can take minutes
+(0,3,5,6,9,14 @ 24: 194 s).
 """
 
 from __future__ import annotations
 
 import functools
-import random
 from dataclasses import dataclass
 from fractions import Fraction
 from itertools import combinations
@@ -68,9 +68,8 @@ def _summary(name: str, n: int, k: int) -> str:
 def _exhaustive_params():
     for name in ALGORITHMS:
         dependent = name in GRID_DEPENDENT
-        # a costly algorithm's every view of n = 5 would take most of an hour: test_costly_samples_of_five
-        for n in ((3, 4) if name in COSTLY else (3, 4, 5)):
-            for k in ((2,) if name in COSTLY and n == 4 else (2, 3)):  # a costly 4 @ 48 takes minutes more
+        for n in (3, 4, 5):
+            for k in (2, 3):
                 slow = (name in COSTLY and n >= 4) or (dependent and (n, k) in SLOW_FOR_DEPENDENT)
                 marks = [pytest.mark.slow] if slow else []
                 if dependent:
@@ -94,18 +93,6 @@ _views_6_24 = st.sets(st.integers(1, 23), min_size=5, max_size=5).map(lambda s: 
 @given(view=_views_6_24, k=st.sampled_from((2, 3)))
 def test_six_robots_agree_with_their_refinement(name, view, k):
     assert compare_view(get_algorithm(name), view, k) is None
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("name", [name for name in GRID_INDEPENDENT if name in COSTLY])
-# n = 5 only: a single view of 6 robots can take repaired-real minutes (0,2,9,10,13,22 @ 24: 193 s), and
-# the seeded sample of 6 has it; its sample of 5 takes under a second
-@pytest.mark.parametrize("n", (5,))
-def test_costly_samples_of_five(name, n):
-    # views drawn uniformly, not by Hypothesis, which favours clustered views such as 0,1,2,3,4,5 (see COSTLY)
-    views = random.Random(24).sample(list(all_views(n, 4 * n)), 24)  # 24 of them: CI's time
-    alg = get_algorithm(name)
-    assert [d for i, v in enumerate(views) if (d := compare_view(alg, v, 2 + i % 2)) is not None] == []
 
 
 # --- repaired, pinned --------------------------------------------------------------------------------------
