@@ -17,7 +17,7 @@ largest resident set of the run's process or of any of its worker processes
 
 Summaries rows ("fast + summaries"): the same sweep with ``run_sweep(shared=True)`` -- starts in
 increasing D*, each stopping where its runs reach the configuration of a start explored before
-(see scheduler_explorer/summaries.py).  They explore far fewer
+(see scheduler_explorer/loops/summaries.py).  They explore far fewer
 states, so their states per second are not comparable; their speed-up column is the time naive
 mode would need for the plain sweep's states (at naive mode's rate) over their wall time.
 
@@ -47,10 +47,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from model.algorithms.registry import get_algorithm  # noqa: E402
 from model.errors import InputError  # noqa: E402
-from scheduler_explorer.explorer import ExploreSettings  # noqa: E402
-from scheduler_explorer.parallel import make_mapper  # noqa: E402
-from scheduler_explorer.properties import PROPERTY_NAMES  # noqa: E402
-from scheduler_explorer.sweep import run_sweep, starts_for  # noqa: E402
+from scheduler_explorer.loops.explorer import ExploreSettings  # noqa: E402
+from scheduler_explorer.sweeps.parallel import make_mapper  # noqa: E402
+from scheduler_explorer.domain.properties import PROPERTY_NAMES  # noqa: E402
+from scheduler_explorer.sweeps.sweep import run_sweep, starts_for  # noqa: E402
 
 # 6 @ 36 last: it takes longest
 SWEEPS = ((5, 20), (5, 30), (6, 24), (7, 28), (6, 36))
@@ -60,7 +60,7 @@ SPIN_MAX_STATES = 5_000  # larger exported tables exhaust the memory of spin's p
 PLAIN_STRIDE = {(6, 36): 100}  # plain fast mode on every k-th start only: at least 3.3e9 states in all
 SHARED_JOBS = {(6, 36): (2,)}  # summaries rows with these job counts only (one is about 40 minutes)
 # Joint rows: summaries with this bound per start, then the starts it leaves open in one joint graph
-# (scheduler_explorer/joint.py) of at most this many states, each start at most this many new ones; two jobs.
+# (scheduler_explorer/joint_graphs/joint.py) of at most this many states, each start at most this many new ones; two jobs.
 JOINT = {(6, 36): (250_000, 30_000_000, 3_000_000)}
 
 
@@ -106,7 +106,7 @@ def spin_row(n, m, alg, starts) -> str | None:
     sys.path.insert(0, str(Path(__file__).resolve().parent))
     import spin_bench
 
-    from scheduler_explorer.spin import SpinError
+    from scheduler_explorer.spin.spin import SpinError
 
     settings = ExploreSettings(alg, "circle", "async", False, 1, "none")
     results, failed = [], []

@@ -10,8 +10,8 @@ Two stages (``run_sweep``, then ``sweep.decide_jointly``):
    states, on ``--jobs`` worker processes: it decides min_sum, target_invariance and terminates for
    every start, and collision_free and reaches_optimum for all but the starts whose runs break
    min_sum and wander (and the starts that reach them);
-2. the starts it leaves open, all in one joint graph (``scheduler_explorer/joint.py``: states up to
-   all 72 isometries of the ring) on the compact store (``scheduler_explorer/joint_compact.py``,
+2. the starts it leaves open, all in one joint graph (``scheduler_explorer/joint_graphs/joint.py``: states up to
+   all 72 isometries of the ring) on the compact store (``scheduler_explorer/joint_graphs/joint_compact.py``,
    about 66 bytes per state), at most ``--joint`` states, in this process; at δ = 0 (a robot may be
    stopped before its first tick: ``joint.stops_anytime``, the same verdicts of collision_free,
    min_sum and reaches_optimum in fewer states) unless ``--exact-stops``; after stage 1's workers have
@@ -42,10 +42,10 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from model.algorithms.registry import get_algorithm  # noqa: E402
-from scheduler_explorer.explorer import ExploreSettings  # noqa: E402
-from scheduler_explorer.parallel import make_mapper  # noqa: E402
-from scheduler_explorer.properties import PROPERTY_NAMES  # noqa: E402
-from scheduler_explorer.sweep import decide_jointly, run_sweep, starts_for  # noqa: E402
+from scheduler_explorer.loops.explorer import ExploreSettings  # noqa: E402
+from scheduler_explorer.sweeps.parallel import make_mapper  # noqa: E402
+from scheduler_explorer.domain.properties import PROPERTY_NAMES  # noqa: E402
+from scheduler_explorer.sweeps.sweep import decide_jointly, run_sweep, starts_for  # noqa: E402
 
 PER_START = 250_000  # states per start of the sweep with summaries (stage 1)
 JOINT_BOUND = 250_000_000  # states of the joint graph (stage 2); 6 @ 36 is complete at 63,827,752 (δ = 0), about 7.5 GiB
@@ -70,7 +70,7 @@ def main(argv=None) -> int:
     p.add_argument("--stage1", metavar="FILE", help="stage 1's result: read from FILE if it exists, else written there")
     p.add_argument("--spill", metavar="DIR", help="a directory for the forward edges while they are reversed")
     args = p.parse_args(argv)
-    from scheduler_explorer.loop_compiled import COMPILE_NOTICE, warm_up
+    from scheduler_explorer.sweeps.warm_up import COMPILE_NOTICE, warm_up
 
     # compiled (or loaded) before any clock runs, the joint graphs' functions too: never a silent compile
     warm_up(lambda: print(COMPILE_NOTICE, file=sys.stderr, flush=True), joint=True)

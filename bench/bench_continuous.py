@@ -35,7 +35,7 @@ def line(label, res, seconds, peak) -> str:
 def job(spec) -> str:
     """One measurement, in its own process (peak memory is the process's)."""
     from model.algorithms.registry import get_algorithm
-    from scheduler_explorer.symbolic_verdicts import all_starts, decide, gaps_of, point_region
+    from scheduler_explorer.symbolic.symbolic_verdicts import all_starts, decide, gaps_of, point_region
 
     label, n, start, seconds, stop_all = spec
     region = all_starts(n) if start is None else point_region(n, gaps_of(16, start))

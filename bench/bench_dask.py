@@ -56,9 +56,9 @@ sys.path.insert(0, str(ROOT))
 
 from model.algorithms.registry import get_algorithm  # noqa: E402
 from model.verdicts import Verdict  # noqa: E402
-from scheduler_explorer.explorer import ExploreSettings  # noqa: E402
-from scheduler_explorer.parallel import make_mapper  # noqa: E402
-from scheduler_explorer.sweep import run_sweep, starts_for  # noqa: E402
+from scheduler_explorer.loops.explorer import ExploreSettings  # noqa: E402
+from scheduler_explorer.sweeps.parallel import make_mapper  # noqa: E402
+from scheduler_explorer.sweeps.sweep import run_sweep, starts_for  # noqa: E402
 
 N, TICKS = 8, 32
 WORKER_COUNTS = (1, 2, 4)
@@ -133,9 +133,9 @@ class Cluster:
 def class_table(settings, n: int, ticks: int, everything):
     """The decisions of every class, computed once by a cluster of as many workers as cores: (table, wall s,
     worker CPU s)."""
-    from scheduler_explorer.parallel import _cpu_seconds
-    from scheduler_explorer.settings import requested_loop
-    from scheduler_explorer.sweep import settings_key
+    from scheduler_explorer.sweeps.parallel import _cpu_seconds
+    from scheduler_explorer.loops.settings import requested_loop
+    from scheduler_explorer.sweeps.sweep import settings_key
 
     key = dict(settings_key(settings), loop=requested_loop(None), n=n)  # as run_sweep keys its tasks
     with tempfile.TemporaryDirectory(prefix="bench-dask-") as workdir, Cluster(os.cpu_count() or 1, workdir) as c:
@@ -184,8 +184,8 @@ _PROBE_SWEEP = (
     "import resource, sys\n"
     "sys.path.insert(0, sys.argv[1])\n"
     "from model.algorithms.registry import get_algorithm\n"
-    "from scheduler_explorer.explorer import ExploreSettings\n"
-    "from scheduler_explorer.sweep import run_sweep, starts_for\n"
+    "from scheduler_explorer.loops.explorer import ExploreSettings\n"
+    "from scheduler_explorer.sweeps.sweep import run_sweep, starts_for\n"
     "starts = starts_for('circle', 8, 32)[::int(sys.argv[2])]\n"
     "r0 = resource.getrusage(resource.RUSAGE_SELF)\n"
     "run_sweep(8, 32, ExploreSettings(get_algorithm('paper')), starts=starts, with_traces=False)\n"
@@ -235,7 +235,7 @@ def main(argv=None) -> int:
                          "not exist, read from it if it does (its settings are checked as any table's)")
     args = ap.parse_args(argv)
 
-    from scheduler_explorer.loop_compiled import COMPILE_NOTICE, warm_up
+    from scheduler_explorer.sweeps.warm_up import COMPILE_NOTICE, warm_up
 
     # compiled (or loaded) here, before any clock runs: the workers then load it from numba's cache
     warm_up(lambda: print(COMPILE_NOTICE, file=sys.stderr, flush=True))

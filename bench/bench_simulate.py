@@ -19,8 +19,8 @@ import time
 from model.algorithms.real import RealDecisions
 from model.algorithms.registry import get_algorithm
 from model.geometry import all_rings
-from scheduler_explorer import simulator
-from scheduler_explorer.adversary import STRATEGIES
+from scheduler_explorer.simulation import simulator
+from scheduler_explorer.simulation.adversary import STRATEGIES
 
 
 def main() -> None:

@@ -15,7 +15,7 @@ from __future__ import annotations
 import argparse
 import time
 
-from scheduler_explorer.sweep import starts_for
+from scheduler_explorer.sweeps.sweep import starts_for
 from synthesis.cegar import Budget, Problem, synthesize
 from synthesis.plan import Scope, classes_of, decide, verified
 

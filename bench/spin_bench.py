@@ -28,11 +28,11 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 
 from model.algorithms.options import parse_option_args  # noqa: E402
 from model.algorithms.registry import get_algorithm  # noqa: E402
-from scheduler_explorer.explorer import ExploreSettings  # noqa: E402
-from scheduler_explorer.oracle import CachedOracle, DomainSpec  # noqa: E402
-from scheduler_explorer.promela import build_model  # noqa: E402
-from scheduler_explorer.spin import crosscheck, require_tools  # noqa: E402
-from scheduler_explorer.sweep import starts_for  # noqa: E402
+from scheduler_explorer.loops.explorer import ExploreSettings  # noqa: E402
+from scheduler_explorer.domain.oracle import CachedOracle, DomainSpec  # noqa: E402
+from scheduler_explorer.spin.promela import build_model  # noqa: E402
+from scheduler_explorer.spin.spin import crosscheck, require_tools  # noqa: E402
+from scheduler_explorer.sweeps.sweep import starts_for  # noqa: E402
 
 
 def sample_starts(starts, k: int | None, seed: int):

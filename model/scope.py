@@ -9,7 +9,7 @@ the real circle depends on the algorithm and the verdict:
   that violates a property is an execution of the real circle, legal for every δ up to the
   grid's δ (REFUTED); and a property that holds on every execution of a grid holds on exactly
   those real executions whose stops (and the positions its Looks see) lie on that grid (HOLDS).
-  The refinement ladder (``scheduler_explorer.ladder``) explores the same starts on k·m ticks,
+  The refinement ladder (``scheduler_explorer.sweeps.ladder``) explores the same starts on k·m ticks,
   k = 1..K; its HOLDS covers the union of those grids' executions, which contains the executions
   of the K·m grid but is not the executions of one grid (48 ticks does not refine 32);
 * a decision table, or any algorithm whose decisions depend on the grid (``repaired``), is not one

@@ -27,7 +27,7 @@ from typing import Callable
 from model.classes import SUBCLASSES, Classification
 from model.symmetry import robots_on_line
 from proofs.verdict import ENUMERATION, EXPLORATION, SYNTHESIS, Z3
-from scheduler_explorer.properties import PROPERTY_NAMES
+from scheduler_explorer.domain.properties import PROPERTY_NAMES
 
 ALL_PROPS = ("collision_free", "min_sum", "terminates", "reaches_optimum")
 assert set(ALL_PROPS) <= set(PROPERTY_NAMES)

@@ -42,9 +42,9 @@ from dataclasses import dataclass, field
 from model.algorithms.frame import CircleView
 from model.algorithms.registry import Algorithm, get_algorithm
 from model.verdicts import Solvability
-from scheduler_explorer.explorer import DEFAULT_MAX_STATES, ExploreSettings, explore_start, make_oracle
-from scheduler_explorer.semantics import initial_state
-from scheduler_explorer.settings import numba_available
+from scheduler_explorer.loops.explorer import DEFAULT_MAX_STATES, ExploreSettings, explore_start, make_oracle
+from scheduler_explorer.domain.semantics import initial_state
+from scheduler_explorer.loops.settings import numba_available
 from synthesis.moves import Choice, Key, candidates, decision, keys_of, normal, to_table, view_key, world_choice
 
 GOALS = ("collision_free", "min_sum", "terminates", "reaches_optimum")
@@ -243,8 +243,8 @@ def literals_of(trace: dict, m: int, choice) -> tuple[tuple[Key, Choice], ...]:
 
 def _full_states(trace: dict):
     """The run's states as the semantics holds them (direction and ticks moved included), by re-execution."""
-    from scheduler_explorer.oracle import DomainSpec
-    from scheduler_explorer.semantics import Semantics, Step, apply_step, initial_state
+    from scheduler_explorer.domain.oracle import DomainSpec
+    from scheduler_explorer.domain.semantics import Semantics, Step, apply_step, initial_state
 
     sem = Semantics(DomainSpec("circle", trace["ticks"]), trace["scheduler"], trace["rigid"], trace["delta"])
     state = initial_state(tuple(trace["initial"]))
@@ -319,7 +319,7 @@ def facts_of(trace: dict, m: int, choice) -> list[tuple]:
 def clause_trace(trace: dict, literals, n: int, m: int) -> dict:
     """``trace`` made a run of the smallest table with these choices (every other view stays), so that
     ``verify replay`` replays it without the table it was found with."""
-    from scheduler_explorer.oracle import DomainSpec, NaiveOracle
+    from scheduler_explorer.domain.oracle import DomainSpec, NaiveOracle
 
     table = to_table(dict(literals), n, m)
     alg = Algorithm("table:clause", (), table)

@@ -31,8 +31,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from model.errors import InputError
-from scheduler_explorer.trace import ReplayError, replay
-from scheduler_explorer.semantics import initial_state
+from scheduler_explorer.codecs.trace import ReplayError, replay
+from scheduler_explorer.domain.semantics import initial_state
 from synthesis.cegar import Clause, Encoding, Result, facts_of, literals_of, state_key
 from synthesis.moves import choice_from_json, choice_json, to_table
 

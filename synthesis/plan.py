@@ -33,7 +33,7 @@ from model.algorithms.table import table_from_json
 from model.classes import classify
 from model.geometry import Ring
 from model.verdicts import Solvability
-from scheduler_explorer.explorer import ExploreSettings, explore_start
+from scheduler_explorer.loops.explorer import ExploreSettings, explore_start
 from synthesis.cegar import GOALS, Budget, Problem, Result, synthesize
 from synthesis.certificate import certificate, recheck
 

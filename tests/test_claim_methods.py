@@ -21,8 +21,8 @@ from model.verdicts import Verdict
 from proofs import enumeration
 from proofs.registry import BY_ID, CLAIMS, LEDGER
 from proofs.verdict import ENUMERATION, EXPLORATION, Z3, ClaimResult
-from scheduler_explorer.explorer import ExploreSettings
-from scheduler_explorer.sweep import StartResult, SweepResult
+from scheduler_explorer.loops.explorer import ExploreSettings
+from scheduler_explorer.sweeps.sweep import StartResult, SweepResult
 from verify.check import CheckResult, _explored
 from verify.ledger import LedgerRow, row_verdict
 

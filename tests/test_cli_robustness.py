@@ -366,7 +366,7 @@ def workdir(tmp_path, monkeypatch):
 
 def _a_trace() -> dict:
     from model.algorithms.registry import get_algorithm
-    from scheduler_explorer.explorer import ExploreSettings, explore_start
+    from scheduler_explorer.loops.explorer import ExploreSettings, explore_start
 
     return explore_start(16, (0, 1, 3, 5), ExploreSettings(get_algorithm("paper"))).trace("min_sum")
 

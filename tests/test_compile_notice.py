@@ -16,8 +16,8 @@ import pytest
 
 pytest.importorskip("numba")
 
-from scheduler_explorer import kernel  # noqa: E402
-from scheduler_explorer.loop_compiled import COMPILE_NOTICE  # noqa: E402
+from scheduler_explorer.loops import kernel  # noqa: E402
+from scheduler_explorer.sweeps.warm_up import COMPILE_NOTICE  # noqa: E402
 
 
 def _env(cache, **more):
@@ -72,10 +72,10 @@ class Count(ev.Listener):
 
 _WARM_THEN_COUNT = """
 import numba.core.event as ev
-from scheduler_explorer.loop_compiled import warm_up
+from scheduler_explorer.sweeps.warm_up import warm_up
 from model.algorithms.registry import get_algorithm
-from scheduler_explorer.explorer import ExploreSettings
-from scheduler_explorer.sweep import run_sweep
+from scheduler_explorer.loops.explorer import ExploreSettings
+from scheduler_explorer.sweeps.sweep import run_sweep
 print(warm_up())
 """ + _LISTENER + """ev.register("numba:compile", Count())
 for alg in ("paper", "bug-no-free-path", "bug-longer-arc"):
@@ -90,10 +90,10 @@ print(len(names), *names)
 
 _JOINT_WARM_THEN_COUNT = """
 import numba.core.event as ev
-from scheduler_explorer.loop_compiled import warm_up
+from scheduler_explorer.sweeps.warm_up import warm_up
 from model.algorithms.registry import get_algorithm
-from scheduler_explorer.explorer import ExploreSettings
-from scheduler_explorer.sweep import run_sweep
+from scheduler_explorer.loops.explorer import ExploreSettings
+from scheduler_explorer.sweeps.sweep import run_sweep
 print(warm_up(joint=True))
 """ + _LISTENER + """ev.register("numba:compile", Count())
 s = ExploreSettings(get_algorithm("paper"), max_states=40)

@@ -14,12 +14,12 @@ from model.costs import d_star
 from model.errors import InputError
 from model.geometry import Ring
 from model.verdicts import Verdict
-from scheduler_explorer import symbolic_decision as sd
-from scheduler_explorer.symbolic_linear import Lin, Poly, ge, gt
-from scheduler_explorer.symbolic_paths import CONCRETE, pieces
-from scheduler_explorer.symbolic_search import Vars, simplex
-from scheduler_explorer.symbolic_verdicts import cross_check, decide, gaps_of, point_region
-from scheduler_explorer.symbolic_witness import replay
+from scheduler_explorer.symbolic import symbolic_decision as sd
+from scheduler_explorer.symbolic.symbolic_linear import Lin, Poly, ge, gt
+from scheduler_explorer.symbolic.symbolic_paths import CONCRETE, pieces
+from scheduler_explorer.symbolic.symbolic_search import Vars, simplex
+from scheduler_explorer.symbolic.symbolic_verdicts import cross_check, decide, gaps_of, point_region
+from scheduler_explorer.symbolic.symbolic_witness import replay
 
 PAPER = get_algorithm("paper")
 
@@ -155,7 +155,7 @@ def test_a_deadlock_reached_through_a_min_sum_violation_replays_as_a_deadlock():
     """0,3,6,10 @ 16: the search's deadlock witness breaks min_sum on the way (the replay used to stop there
     and call the witness a defect); it is still an execution ending in a deadlock, and min_sum is reported
     for the same steps when asked."""
-    from scheduler_explorer.continuous import RealStep
+    from scheduler_explorer.simulation.continuous import RealStep
 
     F = Fraction
     start = (F(0), F(3, 16), F(3, 8), F(5, 8))

@@ -6,10 +6,10 @@ import json
 import pytest
 
 from model.algorithms.registry import get_algorithm
-from scheduler_explorer.explorer import ExploreSettings, explore_start
-from scheduler_explorer.reduction import FastCanonicalizer, NaiveCanonicalizer
-from scheduler_explorer.sweep import run_sweep
-from scheduler_explorer.trace import ReplayError, replay
+from scheduler_explorer.loops.explorer import ExploreSettings, explore_start
+from scheduler_explorer.domain.reduction import FastCanonicalizer, NaiveCanonicalizer
+from scheduler_explorer.sweeps.sweep import run_sweep
+from scheduler_explorer.codecs.trace import ReplayError, replay
 from verify.cli import main
 
 PAPER = get_algorithm("paper")

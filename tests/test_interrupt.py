@@ -25,7 +25,7 @@ from model.algorithms.registry import get_algorithm
 from model.geometry import all_rings, all_segments
 from proofs import enumeration
 from proofs.registry import BY_ID
-from scheduler_explorer.explorer import ExploreSettings
+from scheduler_explorer.loops.explorer import ExploreSettings
 from verify import check as check_mod
 from verify.check import Z3Progress, run_check
 from verify.cli import main

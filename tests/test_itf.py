@@ -15,7 +15,7 @@ from pathlib import Path
 import itf_py  # the test extra's reader; a missing one fails here rather than skipping the file
 import pytest
 
-from scheduler_explorer.trace import replay
+from scheduler_explorer.codecs.trace import replay
 from verify.cli import main
 from verify.itf import itf_trace
 

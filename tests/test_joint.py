@@ -1,4 +1,4 @@
-"""Joint graphs (``scheduler_explorer.joint``): one state graph for all starts, up to every isometry,
+"""Joint graphs (``scheduler_explorer.joint_graphs.joint``): one state graph for all starts, up to every isometry,
 against the plain explorer start by start, SPIN on small starts, and the full canonical form."""
 
 import shutil
@@ -11,15 +11,15 @@ from model.algorithms.registry import get_algorithm
 from model.errors import InputError
 from model.geometry import Ring
 from model.verdicts import Verdict
-from scheduler_explorer import kernel as K
-from scheduler_explorer.explorer import ExploreSettings, explore_start
-from scheduler_explorer.joint import JOINT_PROPERTIES, explore_joint, stops_anytime
-from scheduler_explorer.joint_compact import explore_joint_compact
-from scheduler_explorer.kernel_codes import BitCodes
-from scheduler_explorer.promela import build_model
-from scheduler_explorer.spin import check_model
-from scheduler_explorer.settings import numba_available
-from scheduler_explorer.sweep import decide_jointly, run_sweep, starts_for
+from scheduler_explorer.loops import kernel as K
+from scheduler_explorer.loops.explorer import ExploreSettings, explore_start
+from scheduler_explorer.joint_graphs.joint import JOINT_PROPERTIES, explore_joint, stops_anytime
+from scheduler_explorer.joint_graphs.joint_compact import explore_joint_compact
+from scheduler_explorer.codecs.kernel_codes import BitCodes
+from scheduler_explorer.spin.promela import build_model
+from scheduler_explorer.spin.spin import check_model
+from scheduler_explorer.loops.settings import numba_available
+from scheduler_explorer.sweeps.sweep import decide_jointly, run_sweep, starts_for
 
 pytestmark = pytest.mark.skipif(not numba_available(), reason="joint graphs need the compiled kernel (numba)")
 
@@ -271,7 +271,7 @@ def test_spilled_edges_and_the_growth_log(tmp_path):
 def test_edges_start_small_where_the_whole_room_is_refused(monkeypatch):
     # a system that will not map 12 edges per state of the bound at once: the store starts small and grows
     # by half, to the same graph
-    import scheduler_explorer.joint_compact as JC
+    import scheduler_explorer.joint_graphs.joint_compact as JC
 
     settings = ExploreSettings(get_algorithm("paper"), max_states=2_000_000)
     starts = starts_for("circle", 5, 20)

@@ -17,9 +17,9 @@ from model.algorithms.registry import get_algorithm
 from model.algorithms.table import tabulate
 from model.scope import GRID_ONLY, Scope, holds_text, off_grid_line, refuted_text, scope_of, unknown_text, verdict_text
 from model.verdicts import Verdict
-from scheduler_explorer.explorer import ExploreSettings
-from scheduler_explorer.ladder import combined_verdict, is_stable, run_ladder, scaled
-from scheduler_explorer.properties import PROPERTY_NAMES
+from scheduler_explorer.loops.explorer import ExploreSettings
+from scheduler_explorer.sweeps.ladder import combined_verdict, is_stable, run_ladder, scaled
+from scheduler_explorer.domain.properties import PROPERTY_NAMES
 from verify.check import run_check
 from verify.ledger import CLAIMS
 from verify.cli import main

@@ -11,12 +11,12 @@ from model.algorithms.frame import Decision
 from model.algorithms.registry import Algorithm, get_algorithm
 from model.algorithms.table import DecisionTable, regular_polygon, table_from_json, tabulate
 from model.errors import InputError
-from scheduler_explorer.explorer import ExploreSettings, explore_start, explore_with
-from scheduler_explorer.properties import PROPERTY_NAMES
-from scheduler_explorer.oracle import CachedOracle, DomainSpec
-from scheduler_explorer.semantics import AsyncCodec, Semantics, successors
-from scheduler_explorer.settings import numba_available
-from scheduler_explorer.sweep import run_sweep, starts_for
+from scheduler_explorer.loops.explorer import ExploreSettings, explore_start, explore_with
+from scheduler_explorer.domain.properties import PROPERTY_NAMES
+from scheduler_explorer.domain.oracle import CachedOracle, DomainSpec
+from scheduler_explorer.domain.semantics import AsyncCodec, Semantics, successors
+from scheduler_explorer.loops.settings import numba_available
+from scheduler_explorer.sweeps.sweep import run_sweep, starts_for
 from verify.cli import main
 
 LOOPS = ["generic", "python"] + (["numba"] if numba_available() else [])

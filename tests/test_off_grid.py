@@ -16,9 +16,9 @@ import pytest
 from model.algorithms.registry import Algorithm, get_algorithm
 from model.errors import InputError
 from model.verdicts import Verdict
-from scheduler_explorer import sweep
-from scheduler_explorer.explorer import ExploreSettings, explore_start
-from scheduler_explorer.oracle import CachedOracle, DomainSpec
+from scheduler_explorer.sweeps import sweep
+from scheduler_explorer.loops.explorer import ExploreSettings, explore_start
+from scheduler_explorer.domain.oracle import CachedOracle, DomainSpec
 
 
 @dataclass(frozen=True)

@@ -8,21 +8,21 @@ from dataclasses import replace
 
 import pytest
 
-import scheduler_explorer.explorer as ex
-import scheduler_explorer.loop_compact as loop_compact
-import scheduler_explorer.loop_compiled as loop_compiled
+import scheduler_explorer.loops.explorer as ex
+import scheduler_explorer.loops.loop_compact as loop_compact
+import scheduler_explorer.loops.loop_compiled as loop_compiled
 from model.algorithms.frame import Decision
 from model.algorithms.registry import Algorithm, get_algorithm
 from model.errors import InputError
 from model.geometry import Ring, all_rings
-from scheduler_explorer.explorer import ExploreSettings, explore_with
-from scheduler_explorer.oracle import CachedOracle, DomainSpec, NaiveOracle, ring_canonical
-import scheduler_explorer.parallel as parallel
-from scheduler_explorer.parallel import make_mapper
-from scheduler_explorer.semantics import AsyncCodec, Semantics, initial_state, successors
-from scheduler_explorer.settings import numba_available
-import scheduler_explorer.sweep as sweep_mod
-from scheduler_explorer.sweep import run_sweep, starts_for
+from scheduler_explorer.loops.explorer import ExploreSettings, explore_with
+from scheduler_explorer.domain.oracle import CachedOracle, DomainSpec, NaiveOracle, ring_canonical
+import scheduler_explorer.sweeps.parallel as parallel
+from scheduler_explorer.sweeps.parallel import make_mapper
+from scheduler_explorer.domain.semantics import AsyncCodec, Semantics, initial_state, successors
+from scheduler_explorer.loops.settings import numba_available
+import scheduler_explorer.sweeps.sweep as sweep_mod
+from scheduler_explorer.sweeps.sweep import run_sweep, starts_for
 
 PAPER = get_algorithm("paper")
 NAIVE = ExploreSettings(PAPER, reduction="naive", cache=False)
@@ -269,7 +269,7 @@ def test_the_cycle_search_runs_only_while_terminates_is_undecided(loop, monkeypa
     alg = get_algorithm("bug-longer-arc")
     spec = DomainSpec("circle", 16)
     sem, settings, oracle = Semantics(spec), ExploreSettings(alg), CachedOracle(alg, spec)
-    import scheduler_explorer.loop_generic as loop_generic
+    import scheduler_explorer.loops.loop_generic as loop_generic
 
     searched, current = [], []
     module, name = {"generic": (loop_generic, "find_fair_cycle"), "python": (loop_compact, "find_fair_cycle"),
@@ -375,7 +375,7 @@ def test_compiled_canonical_form_is_the_oracles():
             pos = tuple(sorted({(b + j * (m // k)) % m for b in base for j in range(k)}))
         o = CachedOracle(PAPER, DomainSpec("circle" if circle else "segment", m))
         canon, t = o._canon(pos)
-        from scheduler_explorer.kernel import k_canon
+        from scheduler_explorer.loops.kernel import k_canon
 
         cm, sg, sh, anchor = k_canon(sum(1 << x for x in pos), n, m, circle,
                                      np.empty(n, np.int64), np.empty(4 * n, np.int64), np.empty(n, np.int64))

@@ -9,9 +9,9 @@ import re
 
 
 from model.algorithms.registry import get_algorithm
-from scheduler_explorer import sweep
-from scheduler_explorer.explorer import ExploreSettings
-from scheduler_explorer.sweep import KernelNote, run_sweep
+from scheduler_explorer.sweeps import sweep
+from scheduler_explorer.loops.explorer import ExploreSettings
+from scheduler_explorer.sweeps.sweep import KernelNote, run_sweep
 from verify import check as check_mod
 from verify import cmd_check
 from verify.check import Z3Progress, run_check
@@ -74,15 +74,15 @@ def test_run_check_reports_the_solver_queries_until_the_last(monkeypatch):
 
 def _compiling(monkeypatch, compiles: bool):
     """``warm_up`` as when numba compiles (it calls ``on_compile``) or loads from its cache (it does not)."""
-    from scheduler_explorer import loop_compiled
+    from scheduler_explorer.sweeps import warm_up as module
 
     def warm_up(on_compile=None):
         if compiles:
             on_compile()
         return compiles
 
-    monkeypatch.setattr(loop_compiled, "warm_up", warm_up)
-    return loop_compiled.COMPILE_NOTICE
+    monkeypatch.setattr(module, "warm_up", warm_up)
+    return module.COMPILE_NOTICE
 
 
 def test_a_terminal_line_is_ended_before_what_follows(monkeypatch):

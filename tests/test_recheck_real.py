@@ -9,8 +9,8 @@ from types import SimpleNamespace
 
 from model.algorithms.registry import get_algorithm
 from model.scope import RECHECKED, refuted_text, scope_of
-from scheduler_explorer.explorer import ExploreSettings
-from scheduler_explorer.sweep import run_sweep
+from scheduler_explorer.loops.explorer import ExploreSettings
+from scheduler_explorer.sweeps.sweep import run_sweep
 from verify.common import trace_filename
 from verify.real_circle import recheck_real
 

@@ -20,8 +20,8 @@ from model.costs import d_star, is_invariant, matching_cost
 from model.errors import InputError
 from model.geometry import Ring, all_rings
 from model.symmetry import symmetry_group
-from scheduler_explorer.explorer import ExploreSettings, explore_start
-from scheduler_explorer.sweep import run_sweep
+from scheduler_explorer.loops.explorer import ExploreSettings, explore_start
+from scheduler_explorer.sweeps.sweep import run_sweep
 from verify.args import algorithm_names
 from verify.compare import invariant_on_ticks, solved, solved_starts
 

@@ -18,8 +18,8 @@ from model.algorithms.registry import get_algorithm
 from model.algorithms.repaired_boxes import symmetric_box_moves_polygon
 from model.algorithms.repaired_geometry import cost, cost_end_of_full_rate, d_star, optimal_set
 from model.geometry import all_rings
-from scheduler_explorer.explorer import ExploreSettings
-from scheduler_explorer.sweep import run_sweep
+from scheduler_explorer.loops.explorer import ExploreSettings
+from scheduler_explorer.sweeps.sweep import run_sweep
 from verify.compare import solved
 
 ALG = get_algorithm("repaired-real")

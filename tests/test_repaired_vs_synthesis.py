@@ -15,8 +15,8 @@ from model.algorithms.registry import get_algorithm
 from model.classes import classify
 from model.geometry import Ring, all_rings
 from model.verdicts import Solvability
-from scheduler_explorer.explorer import ExploreSettings
-from scheduler_explorer.sweep import run_sweep
+from scheduler_explorer.loops.explorer import ExploreSettings
+from scheduler_explorer.sweeps.sweep import run_sweep
 from synthesis.cegar import Budget
 from synthesis.plan import Scope, decide
 from verify.compare import invariant_on_ticks, solved

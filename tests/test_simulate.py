@@ -13,12 +13,12 @@ from model.algorithms.real import RealDecisions, is_symmetric, real_anchored_cos
 from model.algorithms.registry import get_algorithm
 from model.errors import InputError
 from model.verdicts import Verdict
-from scheduler_explorer.adversary import STRATEGIES, solved
-from scheduler_explorer.continuous import RealStep, apply, initial_state, make_context
-from scheduler_explorer.explorer import ExploreSettings, explore_start
-from scheduler_explorer.sim_trace import RecheckError, recheck_witness, run_grid, trace_of
-from scheduler_explorer.simulator import SimSettings, simulate
-from scheduler_explorer.trace import ReplayError, replay
+from scheduler_explorer.simulation.adversary import STRATEGIES, solved
+from scheduler_explorer.simulation.continuous import RealStep, apply, initial_state, make_context
+from scheduler_explorer.loops.explorer import ExploreSettings, explore_start
+from scheduler_explorer.simulation.sim_trace import RecheckError, recheck_witness, run_grid, trace_of
+from scheduler_explorer.simulation.simulator import SimSettings, simulate
+from scheduler_explorer.codecs.trace import ReplayError, replay
 from verify.cli import main
 
 PAPER = get_algorithm("paper")

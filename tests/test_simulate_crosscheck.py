@@ -13,10 +13,10 @@ from hypothesis import strategies as st
 from model.algorithms.real import RealDecisions
 from model.algorithms.registry import get_algorithm
 from model.geometry import all_rings
-from scheduler_explorer.adversary import STRATEGIES, Adversary
-from scheduler_explorer.continuous import apply, make_context
-from scheduler_explorer.explorer import ExploreSettings, explore_start
-from scheduler_explorer.simulator import run_once
+from scheduler_explorer.simulation.adversary import STRATEGIES, Adversary
+from scheduler_explorer.simulation.continuous import apply, make_context
+from scheduler_explorer.loops.explorer import ExploreSettings, explore_start
+from scheduler_explorer.simulation.simulator import run_once
 
 STARTS = [(3, 6, r.positions) for r in all_rings(3, 6)] + [(4, 8, r.positions) for r in all_rings(4, 8)] + \
          [(3, 9, r.positions) for r in all_rings(3, 9)]

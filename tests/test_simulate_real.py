@@ -15,7 +15,7 @@ from model.algorithms.registry import get_algorithm
 from model.costs import anchored_costs, brute_force_optimum
 from model.errors import InputError
 from model.geometry import Ring, all_rings
-from scheduler_explorer.oracle import DomainSpec, NaiveOracle
+from scheduler_explorer.domain.oracle import DomainSpec, NaiveOracle
 
 PAPER = get_algorithm("paper")
 ONE = Fraction(1)

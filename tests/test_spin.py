@@ -14,12 +14,12 @@ from concurrent.futures import ThreadPoolExecutor
 import pytest
 
 from model.algorithms.registry import get_algorithm
-from scheduler_explorer.explorer import ExploreSettings
-from scheduler_explorer.oracle import CachedOracle, DomainSpec
-from scheduler_explorer.promela import build_model, export_promela
-from scheduler_explorer.spin import check_model, crosscheck, parse_pan
-from scheduler_explorer.sweep import starts_for
-from scheduler_explorer.trace import replay
+from scheduler_explorer.loops.explorer import ExploreSettings
+from scheduler_explorer.domain.oracle import CachedOracle, DomainSpec
+from scheduler_explorer.spin.promela import build_model, export_promela
+from scheduler_explorer.spin.spin import check_model, crosscheck, parse_pan
+from scheduler_explorer.sweeps.sweep import starts_for
+from scheduler_explorer.codecs.trace import replay
 from verify.cli import main
 
 PAPER = get_algorithm("paper")
@@ -99,7 +99,7 @@ def test_parse_pan_reads_counts_and_first_error_of_each_kind():
 
 
 def test_missing_tools_exit_2(monkeypatch):
-    import scheduler_explorer.spin as spin
+    import scheduler_explorer.spin.spin as spin
 
     monkeypatch.setattr(spin.shutil, "which", lambda name: None)
     err = io.StringIO()
@@ -257,7 +257,7 @@ def test_a_keep_folder_that_cannot_be_written_is_bad_input(keep):
 @needs_spin
 def test_one_table_piece_is_within_what_spin_parses(tmp_path):
     """TABLE_PIECE values in one initialiser parse; SPIN's parser fails well below 10 x that (issue 28, item 12)."""
-    from scheduler_explorer.promela import TABLE_PIECE, _array
+    from scheduler_explorer.spin.promela import TABLE_PIECE, _array
 
     def parses(count):
         (tmp_path / "m.pml").write_text(_array("a", [k % 200 for k in range(count)]) + "\nactive proctype p() { byte x; x = a[1] }\n")
@@ -271,7 +271,7 @@ def test_one_table_piece_is_within_what_spin_parses(tmp_path):
 @pytest.mark.parametrize("scheduler", ["async", "ssync", "fsync"])
 def test_tables_split_into_pieces_give_the_same_search(monkeypatch, scheduler):
     """Every table read through its pieces: the same states, transitions, verdicts and replayed trails."""
-    import scheduler_explorer.promela as promela
+    import scheduler_explorer.spin.promela as promela
 
     whole = build_model(16, (0, 1, 3, 5), _settings(scheduler=scheduler))
     monkeypatch.setattr(promela, "TABLE_PIECE", 7)
@@ -297,7 +297,7 @@ def test_the_issue_model_too_big_for_one_initialiser_agrees():
 @needs_spin
 def test_spin_failing_on_a_model_is_no_disagreement(monkeypatch):
     """A model SPIN cannot check is exit 2 (no comparison made), never exit 1 ("SPIN disagrees")."""
-    import scheduler_explorer.promela as promela
+    import scheduler_explorer.spin.promela as promela
 
     real = promela.build_model
     monkeypatch.setattr("verify.cmd_crosscheck.build_model", lambda *a, **k: _broken(real(*a, **k)))

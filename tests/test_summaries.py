@@ -6,16 +6,16 @@ import pytest
 from model.algorithms.registry import get_algorithm
 from model.costs import d_star
 from model.geometry import Ring
-from scheduler_explorer import kernel as K
-from scheduler_explorer import summaries as SM
-from scheduler_explorer.explorer import ExploreSettings, explore_with
-from scheduler_explorer.oracle import CachedOracle, DomainSpec
-from scheduler_explorer.parallel import make_mapper
-from scheduler_explorer.properties import PROPERTY_NAMES
-from scheduler_explorer.semantics import Semantics
-from scheduler_explorer.settings import numba_available
-from scheduler_explorer.sweep import run_sweep, starts_for
-from scheduler_explorer.violations import Recorder
+from scheduler_explorer.loops import kernel as K
+from scheduler_explorer.loops import summaries as SM
+from scheduler_explorer.loops.explorer import ExploreSettings, explore_with
+from scheduler_explorer.domain.oracle import CachedOracle, DomainSpec
+from scheduler_explorer.sweeps.parallel import make_mapper
+from scheduler_explorer.domain.properties import PROPERTY_NAMES
+from scheduler_explorer.domain.semantics import Semantics
+from scheduler_explorer.loops.settings import numba_available
+from scheduler_explorer.sweeps.sweep import run_sweep, starts_for
+from scheduler_explorer.domain.violations import Recorder
 
 pytestmark = pytest.mark.skipif(not numba_available(), reason="summaries need the compiled kernel (numba)")
 

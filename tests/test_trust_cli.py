@@ -264,8 +264,7 @@ def test_a_small_explore_does_not_load_numba(tmp_path):
 
 @pytest.mark.slow
 def test_an_explore_that_outgrows_the_python_budget_hands_over_to_the_kernel(tmp_path, monkeypatch):
-    from scheduler_explorer import sweep
-
+    from scheduler_explorer.sweeps import sweep
     monkeypatch.delenv("MINSUM_KERNEL", raising=False)
     monkeypatch.setattr(sweep, "PYTHON_BUDGET", 10)  # 0,1,3,5 @ 16 has 348 states
     rc, out, _ = run("explore", "--ticks", "16", "0,1,3,5", "--out", tmp_path / "a", "--json")

@@ -9,11 +9,11 @@ import pytest
 from model.algorithms.registry import get_algorithm
 from model.algorithms.table import tabulate
 from model.errors import InputError
-from scheduler_explorer import violations as V
-from scheduler_explorer.explorer import ExploreSettings, explore_start
-from scheduler_explorer.oracle import DomainSpec, NaiveOracle
-from scheduler_explorer.semantics import Semantics, Step, apply_step, initial_state
-from scheduler_explorer.trace import ReplayError, replay, state_dicts, trace_schema
+from scheduler_explorer.domain import violations as V
+from scheduler_explorer.loops.explorer import ExploreSettings, explore_start
+from scheduler_explorer.domain.oracle import DomainSpec, NaiveOracle
+from scheduler_explorer.domain.semantics import Semantics, Step, apply_step, initial_state
+from scheduler_explorer.codecs.trace import ReplayError, replay, state_dicts, trace_schema
 from verify.cli import main
 
 PROCEED = {"unsolvable": "proceed", "i5": "proceed"}

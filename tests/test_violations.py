@@ -11,10 +11,10 @@ import pytest
 from model.algorithms.frame import Decision
 from model.algorithms.registry import Algorithm, get_algorithm
 from model.algorithms.table import DecisionTable, regular_polygon
-from scheduler_explorer.explorer import ExploreSettings, explore_start
-from scheduler_explorer.semantics import positions_of
-from scheduler_explorer.sweep import starts_for
-from scheduler_explorer.trace import ReplayError, replay
+from scheduler_explorer.loops.explorer import ExploreSettings, explore_start
+from scheduler_explorer.domain.semantics import positions_of
+from scheduler_explorer.sweeps.sweep import starts_for
+from scheduler_explorer.codecs.trace import ReplayError, replay
 
 
 def _stepper(n: int, m: int) -> Algorithm:

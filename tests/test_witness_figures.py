@@ -17,7 +17,7 @@ from model.verdicts import Verdict
 from proofs import enumeration
 from proofs.registry import BY_ID
 from proofs.verdict import ENUMERATION, Z3, ClaimResult
-from scheduler_explorer.explorer import ExploreSettings
+from scheduler_explorer.loops.explorer import ExploreSettings
 from verify.check import CheckResult
 from verify.ledger import LedgerRow
 from verify.report import _witness_figure, witness_lines, witness_picture, write_report

@@ -91,8 +91,8 @@ def refuse_given(args, defaults: dict[str, object], reason: str) -> None:
 
 
 def property_list(text: str) -> tuple[str, ...]:
-    """``--properties a,b,...``: property names of ``scheduler_explorer.properties``, each once, in its order."""
-    from scheduler_explorer.properties import PROPERTY_NAMES
+    """``--properties a,b,...``: property names of ``scheduler_explorer.domain.properties``, each once, in its order."""
+    from scheduler_explorer.domain.properties import PROPERTY_NAMES
 
     names = [x.strip() for x in text.split(",")]
     bad = [x for x in names if x not in PROPERTY_NAMES]

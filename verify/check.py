@@ -20,11 +20,11 @@ from model.verdicts import Solvability, Verdict
 from proofs import enumeration
 from proofs.registry import BY_ID, Z3_IDS
 from proofs.verdict import ENUMERATION, EXPLORATION, SYNTHESIS, Z3, ClaimResult
-from scheduler_explorer.explorer import ExploreSettings
-from scheduler_explorer.ladder import Ladder, check_ladder, run_ladder
-from scheduler_explorer.parallel import end_pool, ignore_sigint
-from scheduler_explorer.properties import PROPERTY_NAMES
-from scheduler_explorer.sweep import SweepResult, run_sweep
+from scheduler_explorer.loops.explorer import ExploreSettings
+from scheduler_explorer.sweeps.ladder import Ladder, check_ladder, run_ladder
+from scheduler_explorer.sweeps.parallel import end_pool, ignore_sigint
+from scheduler_explorer.domain.properties import PROPERTY_NAMES
+from scheduler_explorer.sweeps.sweep import SweepResult, run_sweep
 from verify.common import trace_filename
 from verify.real_circle import recheck_real
 from verify.counts import Count, circle_start_count, segment_start_count, z3_case_count
@@ -134,8 +134,8 @@ class CheckResult:
     classified_all: bool = False  # False when an interrupt stopped the classification: the enumeration saw part
     solvability: object | None = None  # ``synthesis.plan.Decision`` of ``--solvability``, else None
     rungs: int = 1  # K of ``--ladder``: the circle's starts also explored scaled by k on k·ticks, k = 2..K
-    ladder: Ladder | None = None  # with rungs > 1: every circle start on every rung (``scheduler_explorer.ladder``)
-    # Hook for the continuous simulator (scheduler_explorer.simulator): whether it re-executed a refuting trace in
+    ladder: Ladder | None = None  # with rungs > 1: every circle start on every rung (``scheduler_explorer.sweeps.ladder``)
+    # Hook for the continuous simulator (scheduler_explorer.simulation.simulator): whether it re-executed a refuting trace in
     # continuous semantics and found the violation (True) or not (False), by ``verify.common.trace_filename``; a
     # trace absent here was not re-checked, and the report does not say it was (``model.scope.Scope.rechecked_real``).
     rechecked_real: dict = field(default_factory=dict)
@@ -236,7 +236,7 @@ def run_check(n: int, ticks: int, segment_length: int, settings: ExploreSettings
               properties: tuple[str, ...] = PROPERTY_NAMES) -> CheckResult:
     """``solvability``: also decide every start's solvability (``verify synthesize``) with this many seconds
     per problem; ``synthesis_progress(text)`` hears what it decides.  ``ladder``: K, the circle's starts also
-    explored scaled by k on k·ticks for k = 2..K (``scheduler_explorer.ladder``), each rung a sweep with its
+    explored scaled by k on k·ticks for k = 2..K (``scheduler_explorer.sweeps.ladder``), each rung a sweep with its
     progress labelled ``circle@TICKS``; the ledger decides each start by its combined verdict.
     ``properties``: the explorer's properties asked (``--properties``); a row that needs another one is
     refuted by those asked or left UNKNOWN, and is not asked (``LedgerRow.asked``)."""

@@ -10,12 +10,12 @@ import time
 
 from model.errors import InputError
 from model.verdicts import WORDS, Verdict
-from scheduler_explorer.explorer import DEFAULT_MAX_STATES
-from scheduler_explorer.settings import choose_loop
-from scheduler_explorer.sweep import KernelNote
-from scheduler_explorer.properties import PROPERTY_NAMES
+from scheduler_explorer.loops.explorer import DEFAULT_MAX_STATES
+from scheduler_explorer.loops.settings import choose_loop
+from scheduler_explorer.sweeps.sweep import KernelNote
+from scheduler_explorer.domain.properties import PROPERTY_NAMES
 from verify.args import algorithm_names, positive_int, positive_seconds, property_list, robot_count
-from scheduler_explorer.ladder import check_ladder
+from scheduler_explorer.sweeps.ladder import check_ladder
 from verify.check import (
     LADDER_NO_SOLVABILITY, MAX_STARTS, Count, Z3Progress, default_segment_length, default_ticks, estimate_work, run_check,
     split_jobs,
@@ -155,7 +155,7 @@ class Progress:
 
     def warm_kernel(self, label) -> None:
         """Has the compiled kernel compiled or loaded now, with a line of its own when it compiles."""
-        from scheduler_explorer.loop_compiled import COMPILE_NOTICE, warm_up
+        from scheduler_explorer.sweeps.warm_up import COMPILE_NOTICE, warm_up
 
         def announce():
             if self.enabled:
@@ -218,7 +218,7 @@ def _mapper_factory(args):
     if jobs == 1 and args.backend == "process":
         return None
     try:
-        from scheduler_explorer.parallel import make_mapper
+        from scheduler_explorer.sweeps.parallel import make_mapper
     except ImportError:
         make_mapper = None
     if make_mapper is not None:

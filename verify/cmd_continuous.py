@@ -7,7 +7,7 @@ import json
 
 from model.algorithms.registry import get_algorithm
 from model.errors import InputError
-from scheduler_explorer.symbolic_verdicts import PROPS, all_starts, decide, gaps_of, point_region
+from scheduler_explorer.symbolic.symbolic_verdicts import PROPS, all_starts, decide, gaps_of, point_region
 
 
 def add_parser(sub) -> argparse.ArgumentParser:

@@ -19,9 +19,9 @@ import argparse
 import os
 
 from model.geometry import Segment
-from scheduler_explorer.explorer import DEFAULT_MAX_STATES
-from scheduler_explorer.promela import DEADLOCK, build_model, default_command
-from scheduler_explorer.spin import SpinError, crosscheck, require_tools
+from scheduler_explorer.loops.explorer import DEFAULT_MAX_STATES
+from scheduler_explorer.spin.promela import DEADLOCK, build_model, default_command
+from scheduler_explorer.spin.spin import SpinError, crosscheck, require_tools
 from verify.args import add_start_arguments, positive_int, start_from_args
 from verify.common import add_semantics_arguments, cannot_write, check_output_dir, settings_from_args, trace_filename, write_json
 from verify.jsonout import dumps

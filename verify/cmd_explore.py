@@ -8,10 +8,10 @@ import os
 from model.geometry import Segment
 from model.scope import scope_of, verdict_text
 from model.verdicts import Verdict
-from scheduler_explorer.explorer import DEFAULT_MAX_STATES, explore_start, make_oracle
-from scheduler_explorer.ladder import check_ladder, combined_verdict, explore_ladder, is_stable
-from scheduler_explorer.properties import PROPERTIES, PROPERTY_NAMES
-from scheduler_explorer.settings import choose_loop, requested_loop
+from scheduler_explorer.loops.explorer import DEFAULT_MAX_STATES, explore_start, make_oracle
+from scheduler_explorer.sweeps.ladder import check_ladder, combined_verdict, explore_ladder, is_stable
+from scheduler_explorer.domain.properties import PROPERTIES, PROPERTY_NAMES
+from scheduler_explorer.loops.settings import choose_loop, requested_loop
 from verify.args import add_start_arguments, positive_int, property_list, start_from_args
 from verify.cmd_view import write_page
 from verify.common import (
@@ -185,10 +185,10 @@ def _explorer(err):
     """``explore_start`` as a sweep's worker runs it: unless a loop is forced (``MINSUM_KERNEL``), the first
     ``sweep.PYTHON_BUDGET`` states in the pure-Python loop, and the kernel (compiled, announced, or loaded)
     only for a start that outgrows them, so that a small run never loads numba."""
-    from scheduler_explorer.sweep import PYTHON_BUDGET
+    from scheduler_explorer.sweeps.sweep import PYTHON_BUDGET
 
     def kernel():
-        from scheduler_explorer.loop_compiled import COMPILE_NOTICE, warm_up
+        from scheduler_explorer.sweeps.warm_up import COMPILE_NOTICE, warm_up
 
         warm_up(lambda: print(COMPILE_NOTICE, file=err, flush=True))
 

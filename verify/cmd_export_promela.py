@@ -6,8 +6,8 @@ import argparse
 import os
 
 from model.geometry import Segment
-from scheduler_explorer.explorer import DEFAULT_MAX_STATES
-from scheduler_explorer.promela import build_model, default_command
+from scheduler_explorer.loops.explorer import DEFAULT_MAX_STATES
+from scheduler_explorer.spin.promela import build_model, default_command
 from verify.args import add_start_arguments, positive_int, start_from_args
 from verify.common import add_semantics_arguments, cannot_write, check_output_file, settings_from_args
 

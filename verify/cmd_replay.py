@@ -6,7 +6,7 @@ import argparse
 import os
 
 from model.errors import InputError
-from scheduler_explorer.trace import ReplayError, replay, state_dicts
+from scheduler_explorer.codecs.trace import ReplayError, replay, state_dicts
 from verify.common import check_output_file, load_json, write_json
 from verify.itf import itf_trace
 

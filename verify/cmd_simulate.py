@@ -10,10 +10,10 @@ from model.algorithms.options import parse_option_args
 from model.algorithms.registry import ALGORITHMS, get_algorithm
 from model.errors import InputError
 from model.geometry import parse_numbers, ring_from_numbers
-from scheduler_explorer.adversary import STRATEGIES
-from scheduler_explorer.properties import PROPERTY_NAMES
-from scheduler_explorer.sim_trace import trace_of
-from scheduler_explorer.simulator import DEFAULT_MAX_STEPS, SimSettings, default_delta, simulate
+from scheduler_explorer.simulation.adversary import STRATEGIES
+from scheduler_explorer.domain.properties import PROPERTY_NAMES
+from scheduler_explorer.simulation.sim_trace import trace_of
+from scheduler_explorer.simulation.simulator import DEFAULT_MAX_STEPS, SimSettings, default_delta, simulate
 from verify.args import positive_int
 from verify.common import check_output_file, write_json
 from verify.jsonout import dumps

@@ -10,8 +10,8 @@ from model.classes import SUBCLASSES
 from model.errors import InputError
 from model.geometry import parse_numbers, ring_from_numbers
 from model.verdicts import Solvability
-from scheduler_explorer.semantics import SCHEDULERS
-from scheduler_explorer.sweep import starts_for
+from scheduler_explorer.domain.semantics import SCHEDULERS
+from scheduler_explorer.sweeps.sweep import starts_for
 from synthesis.cegar import Budget
 from synthesis.certificate import recheck
 from synthesis.plan import Scope, classes_of, decide

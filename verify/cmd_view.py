@@ -6,7 +6,7 @@ import argparse
 import os
 
 from model.errors import InputError
-from scheduler_explorer.trace import ReplayError, replay, validate_trace_shape
+from scheduler_explorer.codecs.trace import ReplayError, replay, validate_trace_shape
 from verify.cmd_replay import MALFORMED, check_robot_numbers
 from verify.common import cannot_write, check_output_file, load_json
 from verify.html import trace_html

@@ -9,8 +9,8 @@ import tempfile
 from model.algorithms.options import parse_option_args
 from model.algorithms.registry import ALGORITHMS, get_algorithm
 from model.errors import InputError
-from scheduler_explorer.explorer import DEFAULT_MAX_STATES, ExploreSettings
-from scheduler_explorer.semantics import SCHEDULERS
+from scheduler_explorer.loops.explorer import DEFAULT_MAX_STATES, ExploreSettings
+from scheduler_explorer.domain.semantics import SCHEDULERS
 from verify.args import positive_int
 
 

@@ -10,8 +10,8 @@ from model.algorithms.registry import get_algorithm
 from model.classes import classify
 from model.geometry import all_rings
 from model.verdicts import Verdict
-from scheduler_explorer.explorer import ExploreSettings
-from scheduler_explorer.sweep import run_sweep
+from scheduler_explorer.loops.explorer import ExploreSettings
+from scheduler_explorer.sweeps.sweep import run_sweep
 from verify.check import Z3_LABEL, CheckResult, decide_claims, run_check
 
 

@@ -2,7 +2,7 @@
 
 ITF (Apalache ADR-015, ``FORMAT_DESCRIPTION``) is what itf-py, itf-rs, Quint and the ITF Trace Viewer
 read.  ``itf_trace`` is the one writer: ``verify explore --itf DIR`` and ``verify replay TRACE --itf
-FILE`` both call it on the trace dict (``scheduler_explorer/trace_schema.json``).
+FILE`` both call it on the trace dict (``scheduler_explorer/codecs/trace_schema.json``).
 
 The mapping, for a trace ``t`` (robot i is index i throughout, as in the trace):
 

@@ -1,7 +1,7 @@
 """The real-circle scope of the ledger's verdicts and the refinement ladder, as the reports show them.
 
 The texts themselves are ``model.scope``'s (each row's is ``LedgerRow.real_circle``); the ladder is
-``scheduler_explorer.ladder``'s.  Here they become the ledger's lines, report.md's section and
+``scheduler_explorer.sweeps.ladder``'s.  Here they become the ledger's lines, report.md's section and
 report.json's objects; ``verify.report``, ``verify.html`` and ``verify.junit`` use them.
 """
 
@@ -10,8 +10,8 @@ from __future__ import annotations
 from model.scope import off_grid_line
 from model.verdicts import Verdict
 from proofs.registry import BY_ID
-from scheduler_explorer.properties import PROPERTY_NAMES
-from scheduler_explorer.sim_trace import RecheckError, recheck_witness
+from scheduler_explorer.domain.properties import PROPERTY_NAMES
+from scheduler_explorer.simulation.sim_trace import RecheckError, recheck_witness
 from verify.common import trace_filename
 
 

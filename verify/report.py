@@ -20,7 +20,7 @@ from model.scope import holds_text, off_grid_line
 from model.geometry import Ring, Segment
 from model.segment import assignment as segment_assignment
 from model.symmetry import reflections
-from scheduler_explorer.properties import PROPERTY_NAMES
+from scheduler_explorer.domain.properties import PROPERTY_NAMES
 from verify import __version__
 from verify.common import trace_filename
 from verify.figures import circle_svg, contact_sheet, segment_svg, trace_frames
