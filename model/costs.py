@@ -30,12 +30,22 @@ def anchored_targets(ring: Ring, i: int) -> tuple[int, ...]:
 
 def anchored_cost(ring: Ring, i: int) -> int:
     """D_{r_i} (Result r-2): total arc distance of the assignment that fixes r_i."""
-    m = ring.ticks
-    return sum(arc_dist(x, t, m) for x, t in zip(ring.positions, anchored_targets(ring, i)))
+    return _anchored_cost(ring.positions, ring.ticks, ring.side, i)
+
+
+def _anchored_cost(p: tuple[int, ...], m: int, s: int, i: int) -> int:
+    # anchored_targets and arc_dist inlined: every decision of every loop computes this for each robot,
+    # and it was the model's hottest function (tests/test_costs_props.py holds it to tests/brute.py's independent form)
+    n, pi, half, tot = len(p), p[i], m // 2, 0
+    for k in range(n):
+        d = (p[(i + k) % n] - pi - k * s) % m
+        tot += d if d <= half else m - d
+    return tot
 
 
 def anchored_costs(ring: Ring) -> tuple[int, ...]:
-    return tuple(anchored_cost(ring, i) for i in range(ring.n))
+    p, m, s = ring.positions, ring.ticks, ring.side
+    return tuple(_anchored_cost(p, m, s, i) for i in range(len(p)))
 
 
 def d_star(ring: Ring) -> int:

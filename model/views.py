@@ -13,14 +13,17 @@ from model.geometry import Ring
 
 def view_plus(ring: Ring, i: int) -> tuple[int, ...]:
     """V+(r_i): clockwise angles from r_i to r_i, r_{i+1}, ..., r_{i+n-1}."""
-    p, m, n = ring.positions, ring.ticks, ring.n
-    return tuple((p[(i + k) % n] - p[i]) % m for k in range(n))
+    # positions are sorted ticks of [0, m): the robots after r_i, then those before it one turn on
+    p, m = ring.positions, ring.ticks
+    pi = p[i]
+    return tuple(x - pi for x in p[i:]) + tuple(x + m - pi for x in p[:i])
 
 
 def view_minus(ring: Ring, i: int) -> tuple[int, ...]:
     """V-(r_i): counter-clockwise angles from r_i to r_i, r_{i-1}, ..., r_{i-n+1}."""
-    p, m, n = ring.positions, ring.ticks, ring.n
-    return tuple((p[i] - p[(i - k) % n]) % m for k in range(n))
+    p, m = ring.positions, ring.ticks
+    pi = p[i]
+    return tuple(pi - x for x in p[i::-1]) + tuple(pi + m - x for x in p[:i:-1])
 
 
 def view(ring: Ring, i: int) -> tuple[int, ...]:

@@ -278,6 +278,16 @@ def test_symmetries_against_brute(r):
 
 @PROPS
 @given(any_rings)
+def test_views_are_the_papers_angles(r):
+    """V+ and V- as the paper defines them, angle by angle (views.py computes them by slices, for speed)."""
+    p, m, n = r.positions, r.ticks, r.n
+    for i in range(n):
+        assert view_plus(r, i) == tuple((p[(i + k) % n] - p[i]) % m for k in range(n))
+        assert view_minus(r, i) == tuple((p[i] - p[(i - k) % n]) % m for k in range(n))
+
+
+@PROPS
+@given(any_rings)
 def test_result_symm_line_iff_plus_view_equals_minus_view(r):
     """Result symm: a line of symmetry iff V+(r_i) = V-(r_j) for some i, j.
     Stronger: each line gives exactly n such pairs (i, mu_L(i))."""
