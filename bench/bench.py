@@ -32,13 +32,22 @@ SPIN_MAX_STATES reduced states, so that exporting stays quick), without
 symmetry reduction (SPIN has none here), and reports pan's stored states per
 second of search time -- compiling pan is not counted -- and how many of
 the K starts agree with the explorer state for state.
+
+``--json FILE`` also writes the table, with the command, the date, the commit and the machine, as a
+``minsum-verify/bench-result@1`` record (bench/results_doc.py), so that docs/results.md can be
+rendered from it:
+
+    python bench/bench.py --json bench/results/bench.json --machine "nothing else running"
+    python bench/results_doc.py
 """
 
 from __future__ import annotations
 
 import argparse
 import multiprocessing
+import os
 import resource
+import shlex
 import sys
 import time
 from pathlib import Path
@@ -57,6 +66,20 @@ SWEEPS = ((5, 20), (5, 30), (6, 24), (7, 28), (6, 36))
 NAIVE_SAMPLE_STATES = 10_000  # naive mode stops sampling once it has seen about this many states
 NAIVE_MAX_START = 100_000  # and samples only starts with at most this many states
 SPIN_MAX_STATES = 5_000  # larger exported tables exhaust the memory of spin's parser
+COLUMNS = ("sweep", "starts", "reduced states", "transitions", "mode", "wall s", "states/s", "peak MiB",
+           "speed-up vs naive")
+# What --json says the table is (docs/results.md shows it above the table).
+ABOUT = (
+    "The fixed sweeps in fast mode with each job count, the deliberately naive mode of the same explorer "
+    "(no decision cache, canonical form by all 2m isometries, one process) on a sample of the starts (its rate "
+    "is compared per state), fast mode with summaries of explored starts (`run_sweep(shared=True)`: starts in "
+    "increasing D*, each stopping where its runs reach a start explored before; they explore fewer states, so "
+    "their states per second do not compare, and their speed-up is the time naive mode would need for the plain "
+    "sweep's states over their wall time), where configured a joint graph of the starts the summaries leave "
+    f"open, and SPIN on the exported models of the largest starts with at most {SPIN_MAX_STATES:,} reduced states (SPIN's "
+    "parser runs out of memory on much larger tables), without reduction. Each run is a fresh process, so "
+    "\"peak MiB\" is that run's largest resident set (any of its processes); \"~\" marks a total extrapolated "
+    "from every k-th start.")
 PLAIN_STRIDE = {(6, 36): 100}  # plain fast mode on every k-th start only: at least 3.3e9 states in all
 SHARED_JOBS = {(6, 36): (2,)}  # summaries rows with these job counts only (one is about 40 minutes)
 # Joint rows: summaries with this bound per start, then the starts it leaves open in one joint graph
@@ -101,8 +124,8 @@ def timed(n, m, settings, jobs, starts=None, shared=False, joint=None):
     return out if joint else out[:7]
 
 
-def spin_row(n, m, alg, starts) -> str | None:
-    """The SPIN row for these starts, or None when SPIN cannot run here."""
+def spin_row(n, m, alg, starts) -> list[str] | None:
+    """The SPIN row's cells for these starts, or None when SPIN cannot run here."""
     sys.path.insert(0, str(Path(__file__).resolve().parent))
     import spin_bench
 
@@ -123,9 +146,15 @@ def spin_row(n, m, alg, starts) -> str | None:
     search = sum(c.spin.search_seconds for _, c, _ in results)
     agree = sum(1 for _, c, _ in results if c.agree)
     note = f"; SPIN failed on {'; '.join(failed)}" if failed else ""
-    return (f"| {n} @ {m} | {len(results)} | {states} (no reduction) | {trans} | SPIN pan search, the largest starts "
-            f"({agree}/{len(results)} agree with the explorer{note}) | {search:.1f} | "
-            f"{states / max(search, 1e-9):,.0f} | - | - |")
+    return [f"{n} @ {m}", f"{len(results)}", f"{states} (no reduction)", f"{trans}",
+            f"SPIN pan search, the largest starts ({agree}/{len(results)} agree with the explorer{note})",
+            f"{search:.1f}", f"{states / max(search, 1e-9):,.0f}", "-", "-"]
+
+
+def _row(table: list, *cells) -> None:
+    """Print one row of the table (a Markdown line) and keep its cells for --json."""
+    table.append([str(c) for c in cells])
+    print("| " + " | ".join(table[-1]) + " |", flush=True)
 
 
 def _bound_note(unknown: dict) -> str:
@@ -153,7 +182,15 @@ def main(argv=None) -> int:
     p.add_argument("--no-shared", action="store_true", help="leave out the rows with summaries")
     p.add_argument("--no-joint", action="store_true", help="leave out the rows with a joint graph")
     p.add_argument("--spin", type=int, default=4, metavar="K", help="SPIN on the K largest starts per sweep (0: none)")
+    p.add_argument("--json", metavar="FILE", type=Path,
+                   help="also write the table as a result record for docs/results.md (bench/results_doc.py)")
+    p.add_argument("--machine", metavar="NOTE", help="with --json: what else ran on the machine (cores and load are added)")
     args = p.parse_args(argv)
+    started = time.time()
+    if args.json:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        if not os.access(args.json.parent, os.W_OK):
+            p.error(f"--json: cannot write in {args.json.parent}")
     try:
         sweeps = [tuple(map(int, s.split(":"))) for s in args.only] or list(SWEEPS)
     except ValueError:
@@ -165,9 +202,26 @@ def main(argv=None) -> int:
     # numba compiles the kernel on its first use on a machine; do that in a throwaway process, so
     # that every timed run loads it from numba's cache as a user's process does
     timed(3, 9, fast, 1, shared=True)
-    print("| sweep | starts | reduced states | transitions | mode | wall s | states/s | peak MiB | speed-up vs naive |")
-    print("|---|---|---|---|---|---|---|---|---|", flush=True)
-    for n, m in sweeps:
+    print("| " + " | ".join(COLUMNS) + " |")
+    print("|" + "---|" * len(COLUMNS), flush=True)
+    table: list[list[str]] = []
+
+    def keep(done: int) -> None:
+        """--json: the record so far, written again after every sweep (a stopped run keeps what finished)."""
+        if not args.json:
+            return
+        sys.path.insert(0, str(Path(__file__).resolve().parent))
+        import results_doc
+
+        command = shlex.join(["python", "bench/bench.py", *(sys.argv[1:] if argv is None else argv)])
+        source = "measured by the command above" + ("" if done == len(sweeps) else
+                                                     f"; stopped after {done} of its {len(sweeps)} sweeps")
+        doc = results_doc.record("Explorer sweeps (`bench/bench.py`)", [command],
+                                 [{"p": ABOUT}, {"table": {"columns": list(COLUMNS), "rows": table}}],
+                                 machine=args.machine, source=source, started=started)
+        results_doc.write_json(doc, args.json)
+
+    for done, (n, m) in enumerate(sweeps):
         all_starts = starts_for("circle", n, m)
         stride = PLAIN_STRIDE.get((n, m), 1)
         plain = None if stride == 1 else all_starts[::stride]
@@ -187,37 +241,39 @@ def main(argv=None) -> int:
             naive_rate = states / secs
             label = "naive" + ("" if len(sample) == len(all_starts) else f" ({len(sample)} starts: every {_ordinal(k)} of the {len(base)} "
                                                                       f"with at most {NAIVE_MAX_START:,} states)")
-            print(f"| {n} @ {m} | {ns} | {states} | {trans} | {label} | {secs:.1f} | {naive_rate:,.0f} | {peak:.0f} | 1.0 |")
+            _row(table, f"{n} @ {m}", ns, states, trans, label, f"{secs:.1f}", f"{naive_rate:,.0f}", f"{peak:.0f}", "1.0")
         for label, (ns, states, trans, secs, peak, _, unknown) in rows:
             label += _bound_note(unknown)
             rate = states / secs
             ratio = f"{rate / naive_rate:.1f}" if naive_rate else "-"
-            print(f"| {n} @ {m} | {ns} | {states} | {trans} | {label} | {secs:.1f} | {rate:,.0f} | {peak:.0f} | {ratio} |",
-                  flush=True)
+            _row(table, f"{n} @ {m}", ns, states, trans, label, f"{secs:.1f}", f"{rate:,.0f}", f"{peak:.0f}", ratio)
         if not args.no_shared:
             plain_states = rows[0][1][1] * len(all_starts) / rows[0][1][0]
             approx = "" if stride == 1 else "~"
             for j in SHARED_JOBS.get((n, m), jobs):
                 ns, states, trans, secs, peak, _, unknown = timed(n, m, fast, j, shared=True)
                 ratio = f"{approx}{plain_states / naive_rate / secs:.0f}" if naive_rate else "-"
-                print(f"| {n} @ {m} | {ns} | {states} | {trans} | fast + summaries, --jobs {j} (plain: "
-                      f"{approx}{plain_states:,.0f} states{_bound_note(unknown)}) | {secs:.1f} | {states / secs:,.0f} | {peak:.0f} | {ratio} |",
-                      flush=True)
+                _row(table, f"{n} @ {m}", ns, states, trans, f"fast + summaries, --jobs {j} (plain: "
+                     f"{approx}{plain_states:,.0f} states{_bound_note(unknown)})", f"{secs:.1f}", f"{states / secs:,.0f}",
+                     f"{peak:.0f}", ratio)
         if not args.no_joint and (n, m) in JOINT:
             per_start, bound, budget = JOINT[(n, m)]
             cut = ExploreSettings(alg, max_states=per_start)
             ns, states, trans, secs, peak, _, unknown, jg = timed(n, m, cut, 2, shared=True, joint=(bound, budget))
             jnote = (f"; then {jg[0]} starts open after it in one joint graph of {jg[1]:,} states, {jg[2]:,} transitions"
                      f"{'' if jg[3] else ', stopped at its bound'}" if jg else "; no start left open")
-            print(f"| {n} @ {m} | {ns} | {states + (jg[1] if jg else 0)} | {trans + (jg[2] if jg else 0)} | fast + summaries "
-                  f"at {per_start:,} states per start + joint graph, --jobs 2{jnote}{_bound_note(unknown)} | {secs:.1f} | "
-                  f"- | {peak:.0f} | - |", flush=True)
+            _row(table, f"{n} @ {m}", ns, states + (jg[1] if jg else 0), trans + (jg[2] if jg else 0), f"fast + summaries "
+                 f"at {per_start:,} states per start + joint graph, --jobs 2{jnote}{_bound_note(unknown)}", f"{secs:.1f}",
+                 "-", f"{peak:.0f}", "-")
         if args.spin > 0:
             sizes = rows[0][1][5]
             largest = sorted((p for p in sizes if sizes[p] <= SPIN_MAX_STATES), key=lambda p: (-sizes[p], p))
             row = spin_row(n, m, alg, largest[:args.spin])
             if row:
-                print(row, flush=True)
+                _row(table, *row)
+        keep(done + 1)
+    if args.json:
+        print(f"wrote {args.json}; python bench/results_doc.py renders docs/results.md", file=sys.stderr)
     return 0
 
 
