@@ -13,10 +13,14 @@ REFUTED    violated     REFUTED              FAIL
 UNKNOWN    unknown      UNKNOWN              ?
 =========  ===========  ===================  ==========
 
-``value`` is the explorer's internal per-property value (in-memory results
-compare with it); it is not an output: ``verify.jsonout`` writes a member as
-its ``word``, and the commands print ``word``.  ``symbol`` is the ledger's
-"decided by" column.
+Code compares members (``v is Verdict.REFUTED``), never strings, and each
+member has one name: there is no alias.  ``value`` is the str a member is
+(``Verdict`` is a ``StrEnum``); it is not the output word: ``verify.jsonout``
+writes a member as its ``word``, and the commands print ``word``.  Where a
+bare member is formatted (``str(v)``, an f-string) it is its value, which is
+why the values stay as they are: ``verify continuous`` and ``verify
+crosscheck`` still print them, and ``verify continuous --json`` writes them.
+``symbol`` is the ledger's "decided by" column.
 """
 
 from __future__ import annotations

@@ -37,9 +37,10 @@ assert set(ALL_PROPS) <= set(PROPERTY_NAMES)
 class Z3Query:
     """How Z3 decides a claim: the reading encoded, its scope, and which query decides it.
 
-    ``query`` is the id of the claim whose query is run (``proofs.claims.QUERIES``): the
-    claim's own, or another's when both readings are the same formula.  ``rank`` orders the
-    solver tasks of ``verify check``, slowest first (measured at n = 5, 6); unranked ones run last.
+    ``query`` is the id of the claim whose query is run (``proofs.query.QUERIES``, which
+    ``proofs.claims`` fills): the claim's own, or another's when both readings are the same
+    formula.  ``rank`` orders the solver tasks of ``verify check``, slowest first (measured at
+    n = 5, 6); unranked ones run last.
     """
 
     reading: str
@@ -144,8 +145,8 @@ CLAIMS: tuple[Claim, ...] = (
         "Literal reading. Rotation and bijection free (one case per bijection). 'Optimal' is encoded as cost <= "
         "min_i D_i, the global optimum by r-2:value (proved separately for the same n); so such an assignment that "
         "fixes no robot is one where the cost is stationary as the polygon turns (none for odd n), and the query "
-        "adds that and r-2:value's own cases (proofs.claims says why this is the same negation); witnesses are "
-        "re-checked against D* and a tick-grid brute force in model/.", rank=2)),
+        "adds that and r-2:value's own cases (proofs.claims_assignment says why this is the same negation); "
+        "witnesses are re-checked against D* and a tick-grid brute force in model/.", rank=2)),
     Claim("r-02:exists", "some optimal assignment leaves a robot where it is (D* = min_i D_r_i)", "circle", z3=Z3Query(
         "Some optimal assignment fixes a robot, read (as the brief does) as: the optimum over all rotations and all "
         "bijections equals min_i D_i.",
@@ -161,7 +162,8 @@ CLAIMS: tuple[Claim, ...] = (
         "The global optimum (all rotations, all bijections) equals D* = min_i D_i.",
         "Exact: rotation and bijection free. Decided by 2^ceil(n/2) + 2^floor(n/2) - 1 cases, one per set of "
         "vertices carried once around the circle: a robot at 0 on its vertex (a rotation argument) and the matching "
-        "unwrapped to the line (proofs.claims gives the argument that this is the same negation).", rank=1)),
+        "unwrapped to the line (proofs.claims_assignment gives the argument that this is the same negation).",
+        rank=1)),
     Claim("l-5", "a robot and its mirror image have equal anchored cost", "circle", _one_line, z3=Z3Query(
         "With a single line of symmetry, D_{r_i} = D_{mu_L(r_i)} for every robot.", "Exact.")),
     Claim("l-6", "one line of symmetry + unique optimum: the extremal robot is on the line", "circle",
@@ -239,7 +241,7 @@ CLAIMS: tuple[Claim, ...] = (
     Claim("r-1", "segment: the order-preserving assignment to (2i-1)m/(2n) is optimal", "segment", z3=Z3Query(
         "On [0, 1] the order-preserving assignment to (2i-1)/(2n) is optimal among all bijections.",
         "Distinct positions; all bijections at once (a Boolean matrix), restricted without loss to one with the "
-        "fewest inversions among the cheapest (proofs.claims says why).", rank=15)),
+        "fewest inversions among the cheapest (proofs.claims_segment says why).", rank=15)),
     Claim("obs-endpoint-invariant", "segment: the assignment does not depend on the endpoint", "segment", z3=Z3Query(
         "Ordering the robots from endpoint a or from endpoint b gives the same assignment.",
         "Positions are distinct reals, sorted without loss (ranks depend on positions, not labels); ranks are "

@@ -235,7 +235,7 @@ def test_trace_frame_titles_highlight_and_violation():
 
 def test_long_step_titles_fit_their_frame():
     # issue 16, item 11: "step 3: r2 looks, targets 7.5 (counter-clockwise)" was cut off at 15 px in 360 px
-    from verify.figures import text_width
+    from verify.svg import text_width
 
     tr = small_trace()
     tr["steps"][2] = {"action": "look", "robot": 2, "target": "17/3", "direction": -1}

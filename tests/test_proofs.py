@@ -320,12 +320,13 @@ def test_invariant_optimal_cases_agree_with_a_free_rotation(cid):
     """The cases at the two mirror n-gons of the line decide as theta free in [0, 1/n) and a bijection matrix did."""
     import z3
 
-    from proofs.claims import QUERIES, _symmetric_start
+    from proofs.claims import QUERIES
+    from proofs.claims_symmetry import symmetric_start
     from proofs.encoding import Bijection
 
     for n in (4, 5, 6):
         q = QUERIES[cid](n)
-        S, cons, wlog = _symmetric_start(n, "line")
+        S, cons, wlog = symmetric_start(n, "line")
         theta, B = z3.Real("theta"), Bijection(n, "pi")
         free = z3.And([theta >= 0, theta < Fraction(1, n), S.invariant(theta, 0, Fraction(1, n))] + B.constraints()
                       + [B.cost(S.poly_arcs(theta, 0, Fraction(1, n))) <= S.Dstar])
@@ -351,7 +352,7 @@ def test_the_mirror_free_mover_decides_as_any_mover(n):
     """_one_mover's symmetry breaking (robot 1 .. n/2 moves) loses no counterexample of l-3, l-4, l-8."""
     import z3
 
-    from proofs import claims as cl
+    from proofs import claims_move as cl
 
     for start_cond, routine, kind in ((cl._I1U, "AsymU1dMinSumC", "polygon"), (cl._I1U, "AsymU1dMinSumC", "l-4"),
                                       (cl._I1M, "AsymM1dMinSumC", "polygon")):
@@ -417,7 +418,7 @@ def test_check_sends_joint_queries_instead_of_their_members():
 def test_line_cases_give_the_optimum_onto_the_polygon_through_a_robot_at_0(n):
     """Steps 2 and 3 of r-2:value's argument: with a robot at 0, the cheapest bijection onto the n-gon through it
     costs as much as the cheapest sorted line matching of the cases (each a bijection onto that n-gon)."""
-    from proofs.claims import _line_cases
+    from proofs.claims_assignment import _line_cases
 
     cases = _line_cases(n)
     assert len(cases) == 2 ** ((n + 1) // 2) + 2 ** (n // 2) - 1

@@ -146,16 +146,16 @@ def test_past_nearest_is_where_arc_grows(d, slack):
 
 @pytest.mark.parametrize("n,m", [(4, 12), (5, 10), (6, 12)])
 def test_symmetric_starts_lose_no_configuration(n, m):
-    """claims._symmetric_start: every start with a line of symmetry has a relabelling with a line of type 0 (or 1,
+    """claims_symmetry.symmetric_start: every start with a line of symmetry has a relabelling with a line of type 0 (or 1,
     n even), and every start with a rotational symmetry has one by n/p positions, p prime."""
     from model.geometry import all_rings
-    from proofs.claims import _prime_rotation, _symmetric_start
+    from proofs.claims_symmetry import prime_rotation, symmetric_start
 
     for ring in all_rings(n, m):
         relabelled = [config(Ring(m, tuple(sorted((x - ring.positions[r]) % m for x in ring.positions))))
                       for r in range(n)]
         if reflections(ring):
-            S, _, wlog = _symmetric_start(n, "line")
+            S, _, wlog = symmetric_start(n, "line")
             assert any(ev(z3.substitute(z3.Or(wlog), *zip(S.p[1:], c.p[1:]))) for c in relabelled), ring
         if len(rotations(ring)) > 1:
-            assert ev(_prime_rotation(config(ring))), ring
+            assert ev(prime_rotation(config(ring))), ring

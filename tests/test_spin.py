@@ -14,6 +14,7 @@ from concurrent.futures import ThreadPoolExecutor
 import pytest
 
 from model.algorithms.registry import get_algorithm
+from model.verdicts import Verdict
 from scheduler_explorer.loops.explorer import ExploreSettings
 from scheduler_explorer.domain.oracle import CachedOracle, DomainSpec
 from scheduler_explorer.spin.promela import build_model, export_promela
@@ -166,8 +167,9 @@ def test_min_sum_counterexample_of_the_paper_replays():
     model = build_model(16, (0, 1, 3, 5), _settings())
     res = check_model(model, traces=True)
     assert res.states == 348 and res.deadlocks == 10
-    assert res.verdicts() == {"collision_free": "holds", "min_sum": "violated", "target_invariance": "violated",
-                              "reaches_optimum": "holds", "deadlock": "violated"}
+    H, R = Verdict.HOLDS, Verdict.REFUTED
+    assert res.verdicts() == {"collision_free": H, "min_sum": R, "target_invariance": R, "reaches_optimum": H,
+                              "deadlock": R}
     assert set(res.traces) == {"min_sum", "target_invariance", "terminates"}
     for prop, tr in res.traces.items():
         assert tr["property"] == prop and tr["violation"]["found_by"] == "spin"
@@ -182,7 +184,7 @@ def test_min_sum_counterexample_of_the_paper_replays():
 def test_planted_collision_replays(tmp_path):
     model = build_model(20, (0, 1, 2, 3, 4), _settings(algorithm=get_algorithm("bug-no-free-path")))
     res = check_model(model, traces=True)
-    assert res.verdicts()["collision_free"] == "violated"
+    assert res.verdicts()["collision_free"] is Verdict.REFUTED
     tr = res.traces["collision_free"]
     records = replay(tr)
     assert records[-1].get("collision")
@@ -216,6 +218,8 @@ def test_crosscheck_command_agrees_and_json(tmp_path):
                  "--keep", str(tmp_path)], out, io.StringIO()) == 0
     d = json.loads(out.getvalue())
     assert d["agree"] and d["spin"]["states"] == d["explorer"]["states"] == 18
+    # both columns in the one vocabulary of every JSON output (verify.jsonout)
+    assert {v for row in d["verdicts"].values() for v in row.values()} <= {"HOLDS", "REFUTED", "UNKNOWN"}
     assert (tmp_path / "model.pml").exists() and (tmp_path / "pan").exists()
 
 

@@ -30,6 +30,15 @@ def test_members_stand_in_for_the_explorers_strings():
     assert pickle.loads(pickle.dumps(Verdict.HOLDS)) is Verdict.HOLDS
 
 
+def test_each_verdict_has_one_name():
+    """No alias of a member (the explorer's VIOLATED was one of REFUTED): one name per verdict, in every layer."""
+    import scheduler_explorer.loops.explorer as explorer
+    import scheduler_explorer.loops.results as results
+
+    assert list(Verdict.__members__) == [v.name for v in Verdict] == ["HOLDS", "REFUTED", "UNKNOWN"]
+    assert not [m.__name__ for m in (explorer, results) for name in ("HOLDS", "VIOLATED", "UNKNOWN") if hasattr(m, name)]
+
+
 @pytest.mark.parametrize("word", ["PROVED", "holds", "violated", "refuted", "", None, 1])
 def test_only_ledger_words_are_read(word):
     with pytest.raises(ValueError):

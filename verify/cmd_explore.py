@@ -15,8 +15,8 @@ from scheduler_explorer.loops.settings import choose_loop, requested_loop
 from verify.args import add_start_arguments, positive_int, property_list, start_from_args
 from verify.cmd_view import write_page
 from verify.common import (
-    add_semantics_arguments, cannot_write, check_output_dir, check_output_file, run_folder, settings_from_args,
-    trace_filename, write_json,
+    add_semantics_arguments, cannot_write, check_output_dir, check_output_file, is_trace_filename, run_folder,
+    settings_from_args, trace_filename, write_json,
 )
 from verify.html import explore_html
 from verify.itf import itf_filename, itf_trace
@@ -47,12 +47,15 @@ def add_parser(sub) -> argparse.ArgumentParser:
                    help=f"only these properties: their verdicts, traces and exit code (default all: "
                         f"{','.join(PROPERTY_NAMES)})")
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    p.add_argument("--continuous", action="store_true",
+                   help="decide the start on the real circle instead (every ASYNC execution with stops at any real "
+                        "point, any delta): the same as verify continuous START, its exit codes and output")
     return p
 
 
 def _real_circle(settings, ticks: int, K: int, explorations, prop: str) -> str:
     """What the combined verdict of ``prop`` covers on the real circle (``model.scope``)."""
-    vs = [Verdict(e.verdict(prop)) for e in explorations]
+    vs = [e.verdict(prop) for e in explorations]
     v = combined_verdict(vs, K)
     witness = next((k for k, w in enumerate(vs, 1) if w is Verdict.REFUTED), None)
     reasons = list(dict.fromkeys(r for e in explorations if (r := e.unknown_reason())))
@@ -64,6 +67,10 @@ def _real_circle(settings, ticks: int, K: int, explorations, prop: str) -> str:
 
 
 def run(args, out, err) -> int:
+    if args.continuous:
+        from verify.cmd_continuous import explore_route
+
+        return explore_route(args, out, err)
     start = start_from_args(args)
     domain = "segment" if isinstance(start, Segment) else "circle"
     ticks = start.length if domain == "segment" else start.ticks
@@ -118,7 +125,7 @@ def run(args, out, err) -> int:
             raise cannot_write(args.graph, ex) from None
     verdicts = e.verdicts()
     real = {p.name: _real_circle(settings, ticks, K, explorations, p.name) for p in props} if domain == "circle" else {}
-    combined = {p.name: combined_verdict([Verdict(x.verdict(p.name)) for x in explorations], K) for p in props}
+    combined = {p.name: combined_verdict([x.verdict(p.name) for x in explorations], K) for p in props}
     result = {
         "domain": domain, "ticks": ticks, "n": len(start.positions), "positions": list(start.positions),
         "scheduler": settings.scheduler, "rigid": settings.rigid, "delta": settings.delta,
@@ -137,7 +144,7 @@ def run(args, out, err) -> int:
                             "complete": x.complete, "unknown_reason": x.unknown_reason(), "traces": fs}
                            for k, (x, fs) in enumerate(zip(explorations, rung_files), 1)]
         result["ladder"] = {p.name: {"verdicts": [x.verdict(p.name) for x in explorations], "combined": combined[p.name],
-                                     "stable": is_stable([Verdict(x.verdict(p.name)) for x in explorations], K),
+                                     "stable": is_stable([x.verdict(p.name) for x in explorations], K),
                                      "real_circle": real.get(p.name)}
                             for p in props}
     if args.graph:
@@ -156,7 +163,7 @@ def run(args, out, err) -> int:
         width = max(len(p.name) for p in props)
         for p in props:
             v = verdicts[p.name]
-            line = f"  {p.name:<{width}}  {Verdict(v).word}"
+            line = f"  {p.name:<{width}}  {v.word}"
             if p.name in files:
                 line += f"  {texts[p.name]}  [{files[p.name]}]"
                 if p.name in itf_files:
@@ -215,7 +222,7 @@ def _remove_old_traces(run_dir: str) -> None:
     except OSError as e:
         raise cannot_write(run_dir, e) from None
     for name in names:
-        if name.endswith(".json") and name.startswith(("circle-m", "segment-m")):
+        if is_trace_filename(name):
             try:
                 os.remove(os.path.join(run_dir, name))
             except OSError as e:
@@ -232,6 +239,6 @@ def _print_ladder(result: dict, explorations, out) -> None:
     print(f"  {'property':<{width}}  " + "".join(f"{str(t):<10}" for t in ticks) + "combined  stable", file=out)
     for p, row in result["ladder"].items():
         traces = [r["traces"][p] for r in result["rungs"][1:] if p in r["traces"]]
-        print(f"  {p:<{width}}  " + "".join(f"{Verdict(v).word:<10}" for v in row["verdicts"])
-              + f"{Verdict(row['combined']).word:<10}{'yes' if row['stable'] else 'no'}"
+        print(f"  {p:<{width}}  " + "".join(f"{v.word:<10}" for v in row["verdicts"])
+              + f"{row['combined'].word:<10}{'yes' if row['stable'] else 'no'}"
               + (f"  [{traces[0]}]" if traces else ""), file=out)

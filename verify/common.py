@@ -2,26 +2,22 @@
 
 from __future__ import annotations
 
+import fnmatch
 import json
 import os
 import tempfile
 
-from model.algorithms.options import parse_option_args
-from model.algorithms.registry import ALGORITHMS, get_algorithm
 from model.errors import InputError
 from scheduler_explorer.loops.explorer import DEFAULT_MAX_STATES, ExploreSettings
 from scheduler_explorer.domain.semantics import SCHEDULERS
-from verify.args import positive_int
+from verify.args import add_algorithm_argument, algorithm_from_args, positive_int
 
 
 def add_semantics_arguments(p) -> None:
     p.add_argument("--scheduler", choices=SCHEDULERS, default="async", help="adversarial scheduler (default async)")
     p.add_argument("--rigid", action="store_true", help="moves are rigid: no robot is stopped before its destination")
     p.add_argument("--delta", type=positive_int, default=1, help="rigidity δ in ticks: a stopped robot has moved at least this far (default 1)")
-    p.add_argument("--algorithm", default="paper", metavar="NAME",
-                   help=f"algorithm to check: {', '.join(sorted(ALGORITHMS))}, or table:FILE for a decision table "
-                        "(model/algorithms/table.py gives the format; default paper)")
-    p.add_argument("--option", action="append", default=[], metavar="NAME=VALUE", help="interpretation option of the paper's pseudo-code (repeatable; see README)")
+    add_algorithm_argument(p)
 
 
 def settings_from_args(args, domain: str, reduction: str = "fast", ticks: int | None = None) -> ExploreSettings:
@@ -29,7 +25,9 @@ def settings_from_args(args, domain: str, reduction: str = "fast", ticks: int | 
     refuse a δ no move can reach."""
     if ticks is not None:
         check_delta(args.delta, ticks)
-    alg = get_algorithm(args.algorithm, parse_option_args(args.option))
+    alg = algorithm_from_args(args)
+    if domain == "segment" and alg.circle_only:
+        raise InputError(f"--segment: {alg.circle_only}")
     return ExploreSettings(alg, domain, args.scheduler, args.rigid, args.delta, reduction,
                            cache=True, max_states=getattr(args, "max_states", DEFAULT_MAX_STATES))
 
@@ -60,9 +58,25 @@ def run_folder(domain: str, ticks: int, positions, settings: ExploreSettings, la
     return "".join(ch if ch.isalnum() or ch in "-_=." else "_" for ch in "-".join(parts))
 
 
+def _trace_name(domain: str, ticks, start: str, prop: str) -> str:
+    return f"{domain}-m{ticks}-{start}-{prop}.json"
+
+
 def trace_filename(trace: dict) -> str:
-    pos = "_".join(str(x) for x in trace["initial"])
-    return f"{trace['domain']}-m{trace['ticks']}-{pos}-{trace['property']}.json"
+    """The file name of a ``trace@1`` trace: domain, ticks, start and property (circle-m16-0_1_3_5-min_sum.json).
+    The one place that forms it; ``trace_file_patterns`` matches it."""
+    return _trace_name(trace["domain"], trace["ticks"], "_".join(str(x) for x in trace["initial"]), trace["property"])
+
+
+def trace_file_patterns() -> tuple[str, ...]:
+    """Shell patterns (``glob``, ``fnmatch``) that together match every name ``trace_filename`` gives: what
+    an earlier run's traces are found by before a new run replaces them."""
+    return tuple(_trace_name(domain, "*", "*", "*") for domain in ("circle", "segment"))
+
+
+def is_trace_filename(name: str) -> bool:
+    """Whether ``name`` (a file name, no folder) is one ``trace_filename`` can give."""
+    return any(fnmatch.fnmatchcase(name, p) for p in trace_file_patterns())
 
 
 def write_json(path: str, obj) -> None:

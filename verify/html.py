@@ -30,9 +30,9 @@ from model.verdicts import WORDS, Verdict
 from proofs.enumeration import reached
 from proofs.verdict import STARTS_AS_EXAMPLES, Z3
 from verify.common import trace_filename
+from verify.describe import header, narrate
 from verify.jsonout import exact
 from verify.real_circle import algorithm_kind, ladder_intro, ladder_lines, real_circle_lines
-from verify.report import header, narrate
 
 PAGE_FORMAT = "minsum-verify/html-data@1"
 # Inline style and script only: no fetch of any kind, not even of an image.
@@ -327,7 +327,7 @@ def explore_html(result: dict, traces: list[tuple[str, dict, str]]) -> str:
     names = {prop: name for prop, tr, name in traces if tr["ticks"] == result["ticks"]}  # the start's own grid
     rows = []
     for prop, info in result["properties"].items():
-        v = Verdict(info["verdict"])
+        v = info["verdict"]  # a Verdict: the result before it is written as JSON
         link = f'<a href="{_e(names[prop])}">{_e(names[prop])}</a>' if prop in names else ""
         rows.append(f'<tr data-property="{_e(prop)}"><td><code>{_e(prop)}</code></td><td>{_verdict_badge(v)}</td>'
                     f"<td>{_e(info.get('violation') or '')}</td><td>{link}</td></tr>")

@@ -23,8 +23,9 @@ import xml.etree.ElementTree as ET
 
 from model.verdicts import Verdict
 from proofs.verdict import EXPLORATION
+from verify.describe import narrate
 from verify.jsonout import exact
-from verify.report import ledger_text, narrate
+from verify.report import ledger_text
 
 # XML 1.0 has no escape for most control characters; a file name in an algorithm (table:FILE) may hold them.
 _NOT_XML = re.compile("[^\t\n\r\u0020-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")

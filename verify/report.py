@@ -1,7 +1,9 @@
 """Turning a CheckResult into the ledger on screen and the report directory.
 
 ``ledger_text`` is the one-screen summary; ``write_report`` writes
-report.md, report.json, counterexamples/*.json, figures/*.svg and run.txt.
+report.md, report.html (``verify.html``), report.json, counterexamples/*.json,
+figures/*.svg and run.txt.  What the renderings say alike (the run's header,
+a trace in words) is ``verify.describe``'s.
 """
 
 from __future__ import annotations
@@ -22,8 +24,10 @@ from model.segment import assignment as segment_assignment
 from model.symmetry import reflections
 from scheduler_explorer.domain.properties import PROPERTY_NAMES
 from verify import __version__
-from verify.common import trace_filename
+from verify.common import trace_file_patterns, trace_filename
+from verify.describe import header, narrate, options_text, scope_line, start_counts
 from verify.figures import circle_svg, contact_sheet, segment_svg, trace_frames
+from verify.html import report_html
 from verify.jsonout import exact
 from verify.real_circle import (
     algorithm_kind, ladder_intro, ladder_json, ladder_lines, off_grid_starts, real_circle_lines,
@@ -46,44 +50,6 @@ def _how(c) -> str:
     # an interrupt stopped the run before the method got to the claim.
     return " ".join(f"{SHORT[m.method]}:{m.verdict.symbol}{'(v)' if m.vacuous else ''}{'' if m.exact else '(w)'}"
                     f"{'' if reached(m) else '(not reached)'}" for m in c.methods)
-
-
-def start_counts(res) -> dict:
-    """How many starts each domain has and how many the run got through (``None``: too many to count exactly)."""
-    circle = {"total": res.circle_total.exact, "classified": len(res.classifications),
-              "explored": None if res.circle is None else len(res.circle.starts)}
-    segment = {"total": res.segment_total.exact, "explored": None if res.segment is None else len(res.segment.starts)}
-    return {"circle": circle, "segment": segment}
-
-
-def _starts_text(total, counts: dict, complete: bool, skipped: bool = False) -> str:
-    """``total`` (a ``verify.check.Count``) starts, and how far the run got when it did not finish."""
-    if complete and counts["explored"] == counts["total"] and counts.get("classified", counts["total"]) == counts["total"]:
-        return f"{total.text()} starts"
-    if skipped:
-        return f"{total.text()} starts, not explored"
-    done = []
-    if "classified" in counts and counts["classified"] != counts["total"]:
-        done.append(f"{counts['classified']:,} classified")
-    done.append("none explored" if not counts["explored"] else f"{counts['explored']:,} explored")
-    return f"{total.text()} starts: {', '.join(done)}"
-
-
-def _scope_line(res) -> str:
-    s = res.settings
-    counts = start_counts(res)
-    circle = _starts_text(res.circle_total, counts["circle"], not res.interrupted)
-    segment = _starts_text(res.segment_total, counts["segment"], not res.interrupted, skipped=bool(res.segment_skipped))
-    sched = f"{s.scheduler}, {'rigid' if s.rigid else f'non-rigid delta={s.delta}'}"
-    return f"n = {res.n}: circle of {res.ticks} ticks ({circle}), segment [0,{res.segment_length}] ({segment}); {sched}"
-
-
-def _options_text(res) -> str:
-    return ", ".join(f"{k}={v}" for k, v in res.settings.algorithm.options.items())
-
-
-def header(res) -> str:
-    return f"{_scope_line(res)}; algorithm {res.settings.algorithm.name}\noptions: {_options_text(res)}"
 
 
 def ledger_text(res) -> str:
@@ -145,7 +111,7 @@ def _clear(out_dir: str, claim_ids) -> None:
         if os.path.isfile(os.path.join(out_dir, name)):
             os.remove(os.path.join(out_dir, name))
     d = glob.escape(out_dir)
-    patterns = [os.path.join(d, "counterexamples", f"{domain}-m*.json") for domain in ("circle", "segment")]
+    patterns = [os.path.join(d, "counterexamples", p) for p in trace_file_patterns()]
     for slug in sorted({_slug(cid) for cid in claim_ids}):
         s = glob.escape(slug)
         patterns += [os.path.join(d, "figures", name) for name in (f"{s}.svg", f"{s}-step[0-9][0-9][0-9].svg", f"{s}-witness.svg")]
@@ -165,27 +131,6 @@ def replay_command(path: str) -> str:
 
 def _slug(s: str) -> str:
     return "".join(ch if ch.isalnum() or ch in "-_" else "_" for ch in s)
-
-
-def narrate(trace: dict) -> list[str]:
-    """The trace in words, one line per step."""
-    out = [f"start: robots at {trace['initial']} on {trace['ticks']} ticks ({trace['domain']})"]
-    for k, st in enumerate(trace["steps"], 1):
-        r = st["robot"]
-        if st["action"] == "look":
-            if st["target"] is None:
-                out.append(f"{k}. r{r} looks and decides not to move")
-            else:
-                way = "clockwise" if st["direction"] == 1 else "counter-clockwise"
-                out.append(f"{k}. r{r} looks and commits to {st['target']} ({way})")
-        elif st["action"] == "move":
-            out.append(f"{k}. r{r} moves one tick to {st['to']}")
-        else:
-            out.append(f"{k}. r{r} is stopped by the adversary")
-    if trace.get("loop_start") is not None:
-        out.append(f"... and from state {trace['loop_start']} the run repeats forever")
-    out.append(f"violation ({trace['property']}): {trace['violation'].get('text', '')}")
-    return out
 
 
 def _tick(q) -> str:
@@ -409,8 +354,6 @@ def write_report(res, out_dir: str, argv: list[str]) -> dict:
                 "witness": exact(r.witness), "reason": r.reason} for r in res.z3],
         "seconds": res.seconds,
     }
-    from verify.html import report_html  # here, not at the top: verify.html reads narrate and header from this module
-
     _write(os.path.join(out_dir, "run.txt"), run_text(argv))
     _write(os.path.join(out_dir, "report.json"), json.dumps(exact(report), indent=1) + "\n")
     _write(os.path.join(out_dir, "report.html"), report_html(res, report))
@@ -438,13 +381,6 @@ def run_text(argv: list[str]) -> str:
             f"platform: {platform.system()} {platform.machine()}\n")
 
 
-def property_summary(res) -> str:
-    if res.circle is None:
-        return ""
-    c = res.circle.counts()
-    return "starts violating each property (circle): " + ", ".join(f"{p} {c[p]}" for p in PROPERTY_NAMES)
-
-
 # --- several algorithms side by side (``verify check --algorithm paper,repaired``) ----------------
 
 MAX_LISTED = 30  # starts listed per difference in report.md; report.json lists them all
@@ -452,8 +388,8 @@ MAX_LISTED = 30  # starts listed per difference in report.md; report.json lists 
 
 def compare_header(cmp) -> str:
     first = cmp.results[0]
-    lines = [f"{_scope_line(first)}; algorithms {', '.join(cmp.names)}"]
-    lines += [f"options ({r.settings.algorithm.name}): {_options_text(r) or 'none'}" for r in cmp.results]
+    lines = [f"{scope_line(first)}; algorithms {', '.join(cmp.names)}"]
+    lines += [f"options ({r.settings.algorithm.name}): {options_text(r) or 'none'}" for r in cmp.results]
     return "\n".join(lines)
 
 

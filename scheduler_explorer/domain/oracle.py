@@ -122,12 +122,15 @@ def ring_canonical(positions: tuple[int, ...], m: int) -> tuple[tuple[int, ...],
 class CachedOracle:
     """Decisions and D* cached per configuration class (see module docstring).
 
-    On top of the class cache, ``by_mask`` caches the answer for the exact
-    positions, keyed by their bit set (bit x set when a robot is at tick x):
-    the explorer meets the same concrete configuration many times, and the
-    bit set costs no canonical form and no mapping back.  Answers are the
-    very tuples ``choices`` returns; the per-robot answers are interned, so an
-    entry is one tuple of n shared references.
+    On top of the class cache, ``exact_choices`` and ``exact_dstar`` cache the
+    answers for the exact positions, keyed by their bit set (bit x set when a
+    robot is at tick x; ``choices_mask``, ``d_star_mask``): the explorer meets
+    the same concrete configuration many times, and the bit set costs no
+    canonical form and no mapping back.  Answers are the very tuples
+    ``choices`` returns; the per-robot answers are interned, so an entry is
+    one tuple of n shared references.  Each exact cache is emptied when it
+    reaches ``max_exact`` entries; two robots on one tick have no bit set and
+    skip it.
     """
 
     def __init__(self, alg: Algorithm, spec: DomainSpec, max_exact: int = 4_000_000):

@@ -25,7 +25,7 @@ from model.symmetry import symmetry_group
 from scheduler_explorer.domain.off_grid import first_off_grid
 from scheduler_explorer.domain.oracle import CachedOracle, DomainSpec, NaiveOracle
 from scheduler_explorer.domain.reduction import FastCanonicalizer, Identity, NaiveCanonicalizer, stabiliser
-from scheduler_explorer.loops.results import HOLDS, UNKNOWN, VIOLATED, Exploration  # noqa: F401  (the explorer's API)
+from scheduler_explorer.loops.results import Exploration  # noqa: F401  (the explorer's API)
 from scheduler_explorer.domain.semantics import Semantics
 from scheduler_explorer.loops.settings import DEFAULT_MAX_STATES, ExploreSettings, choose_loop  # noqa: F401
 

@@ -22,8 +22,6 @@ from scheduler_explorer.loops.settings import ExploreSettings
 from scheduler_explorer.codecs.trace import build_trace
 from scheduler_explorer.domain.violations import Violation
 
-# the per-property verdicts; their values are the explorer's words ("holds", "violated", "unknown")
-HOLDS, VIOLATED, UNKNOWN = Verdict.HOLDS, Verdict.REFUTED, Verdict.UNKNOWN
 KINDS = {p.name: p.kind for p in PROPERTIES}
 
 
@@ -64,8 +62,8 @@ class Exploration:
 
     def verdict(self, prop: str) -> Verdict:
         if prop in self.violations and (self.off_grid is None or KINDS[prop] == "always"):
-            return VIOLATED
-        return HOLDS if self.complete and self.off_grid is None else UNKNOWN
+            return Verdict.REFUTED
+        return Verdict.HOLDS if self.complete and self.off_grid is None else Verdict.UNKNOWN
 
     def unknown_reason(self) -> str | None:
         """Why a verdict of this exploration is UNKNOWN, if one is: an off-grid move, or the state bound."""
@@ -90,7 +88,7 @@ class Exploration:
         return g
 
     def trace(self, prop: str) -> dict | None:
-        if self.verdict(prop) != VIOLATED:  # an off-grid move can leave a recorded violation UNKNOWN
+        if self.verdict(prop) is not Verdict.REFUTED:  # an off-grid move can leave a recorded violation UNKNOWN
             return None
         return build_trace(self, self.violations[prop])
 

@@ -15,9 +15,10 @@ from dataclasses import dataclass
 from model.algorithms.registry import Algorithm
 from model.errors import InputError
 
-# The state bound per start.  The largest starts of 6 @ 24 (the default ticks for n = 6) have up to
-# 3,357,973 reduced states, and at this bound they are decided (about 1.1 GiB resident each); the
-# heavy starts of 6 @ 36 still stop at it (one has more than 25,000,000: README, "Speed").
+# The state bound per start: high enough that every start of 6 @ 24 (the default ticks for n = 6) is
+# decided, within the memory of one worker, while the heavy starts of 6 @ 36 still stop at it.
+# `python bench/bench.py --only 6:24 --only 6:36` measures the states, the starts stopped at the bound
+# and the peak memory (docs/results.md, "Explorer sweeps", has a run).
 DEFAULT_MAX_STATES = 4_000_000
 
 # "generic": the reference loop (every scheduler, any reduction); "python": the compact loop on

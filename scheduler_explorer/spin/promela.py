@@ -57,14 +57,6 @@ from scheduler_explorer.domain.goals import is_goal
 from scheduler_explorer.domain.oracle import CachedOracle, DomainSpec
 from scheduler_explorer.domain.semantics import all_idle, initial_state, positions_of, successors
 
-# Assertion names in the model, by the property each one checks.
-ASSERTIONS = {
-    "collision_free": "collision_free",
-    "min_sum": "min_sum",
-    "target_invariance": "target_invariance",
-    "reaches_optimum": "reaches_optimum",
-    "table_complete": None,  # an exporter bug, not a property
-}
 DEADLOCK = "deadlock"  # SPIN's invalid end state: the deadlock part of terminates
 # Values per array initialiser: SPIN 6.5's parser runs out of stack ("memory exhausted") at about 9,996
 # values in one initialiser, so a larger table is split into arrays of this many (measured: 9,995 parse).

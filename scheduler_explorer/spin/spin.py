@@ -32,6 +32,7 @@ import time
 from dataclasses import dataclass, field
 
 from model.errors import InputError
+from model.verdicts import Verdict
 from scheduler_explorer.spin.promela import DEADLOCK, PromelaModel
 from scheduler_explorer.domain.semantics import Semantics, Step, initial_state, positions_of
 from scheduler_explorer.codecs.trace import apply_step, real_violation, trace_dict
@@ -137,11 +138,11 @@ class SpinResult:
     def complete(self) -> bool:
         return self.report.complete
 
-    def verdicts(self) -> dict[str, str]:
-        """holds / violated for every check of the model (``deadlock`` included)."""
-        if not self.complete:
-            return {c: ("violated" if c in self.report.first_error else "unknown") for c in self.model.checks}
-        return {c: ("violated" if c in self.report.first_error else "holds") for c in self.model.checks}
+    def verdicts(self) -> dict[str, Verdict]:
+        """The verdict of every check of the model (``deadlock`` included): REFUTED where pan reported
+        an error, else HOLDS when the search completed, UNKNOWN when it did not."""
+        otherwise = Verdict.HOLDS if self.complete else Verdict.UNKNOWN
+        return {c: (Verdict.REFUTED if c in self.report.first_error else otherwise) for c in self.model.checks}
 
     def problems(self) -> list[str]:
         """Errors that are not property violations: a table miss or an unknown message."""
@@ -335,7 +336,7 @@ class CrossCheck:
     model: PromelaModel
     spin: SpinResult
     expected_transitions: int
-    rows: list[tuple[str, str, str]]  # (check, SPIN verdict, explorer verdict)
+    rows: list[tuple[str, Verdict, Verdict]]  # (check, SPIN verdict, explorer verdict)
     replays: dict[str, str]  # trace property -> "ok" or the ReplayError message
     mismatches: list[str]
 
@@ -344,11 +345,11 @@ class CrossCheck:
         return not self.mismatches
 
 
-def explorer_verdicts(model: PromelaModel) -> dict[str, str]:
+def explorer_verdicts(model: PromelaModel) -> dict[str, Verdict]:
     """The explorer's verdicts on the model's checks; ``deadlock`` is the deadlock part of terminates."""
     e = model.exploration
     v = e.verdicts()
-    v[DEADLOCK] = "violated" if e.deadlocks else ("holds" if e.complete else "unknown")
+    v[DEADLOCK] = Verdict.REFUTED if e.deadlocks else (Verdict.HOLDS if e.complete else Verdict.UNKNOWN)
     return {c: v[c] for c in model.checks}
 
 

@@ -35,13 +35,13 @@ class StartResult:
     states: int
     transitions: int
     complete: bool
-    verdicts: tuple[tuple[str, str], ...]
+    verdicts: tuple[tuple[str, Verdict], ...]
     traces: tuple[tuple[str, dict], ...] = ()
     summary: tuple[int, int, int, int] | None = None  # with summaries (``run_sweep(shared=True)``) only
     joint: bool = False  # its unknown verdicts of joint.JOINT_PROPERTIES given to the joint graph (``run_sweep(joint=...)``)
     off_grid: str | None = None  # ``OffGridState.reason()``: a Look off the grid made its verdicts UNKNOWN
 
-    def verdict(self, prop: str) -> str:
+    def verdict(self, prop: str) -> Verdict:
         return dict(self.verdicts)[prop]
 
 
@@ -64,7 +64,7 @@ class SweepResult:
         return sum(s.transitions for s in self.starts)
 
     def violating(self, prop: str) -> list[StartResult]:
-        return [s for s in self.starts if s.verdict(prop) == "violated"]
+        return [s for s in self.starts if s.verdict(prop) == Verdict.REFUTED]
 
     def counts(self) -> dict[str, int]:
         return {p: len(self.violating(p)) for p in PROPERTY_NAMES}
@@ -75,7 +75,7 @@ class SweepResult:
             row = out.setdefault(s.cls, {"starts": 0, **{p: 0 for p in PROPERTY_NAMES}})
             row["starts"] += 1
             for p in PROPERTY_NAMES:
-                if s.verdict(p) == "violated":
+                if s.verdict(p) == Verdict.REFUTED:
                     row[p] += 1
         return dict(sorted(out.items()))
 
@@ -103,11 +103,13 @@ def settings_from_key(d: dict) -> ExploreSettings:
     return ExploreSettings(alg, d["domain"], d["scheduler"], d["rigid"], d["delta"], d["reduction"], d["cache"], d["max_states"])
 
 
-# The compiled kernel costs seconds of compiling on a machine's first run and about half a second of
-# loading in every process that uses it, while on small sweeps the pure-Python loop is about as fast
-# (5 @ 20, verify check --n 5's 32,009 states: 0.96 s against 0.82 s).  So each worker explores its
-# first PYTHON_BUDGET states in Python; a start that outgrows what is left is explored again by the
-# kernel, which then takes every later start.  The loops give identical results (tests/test_parallel.py).
+# The compiled kernel costs seconds of compiling on a machine's first run and a fraction of a second
+# of loading in every process that uses it, while on small sweeps the pure-Python loop is about as
+# fast: `python bench/bench.py --only 5:20 --jobs 1 --no-naive --no-shared --no-joint --spin 0` under
+# MINSUM_KERNEL=python and under MINSUM_KERNEL=numba measures the two loops on verify check --n 5's
+# sweep.  So each worker explores its first PYTHON_BUDGET states in Python; a start that outgrows what
+# is left is explored again by the kernel, which then takes every later start.  The loops give
+# identical results (tests/test_parallel.py).
 PYTHON_BUDGET = 50_000
 
 
