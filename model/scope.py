@@ -13,7 +13,9 @@ the real circle depends on the algorithm and the verdict:
   k = 1..K; its HOLDS covers the union of those grids' executions, which contains the executions
   of the K·m grid but is not the executions of one grid (48 ticks does not refine 32);
 * a decision table, or any algorithm whose decisions depend on the grid (``repaired``), is not one
-  algorithm of the real circle: whatever it is found to do holds for this grid only.
+  algorithm of the real circle: whatever it is found to do holds for this grid only.  So is a user's
+  algorithm (``model.algorithms.protocol``) that does not claim ``grid_independent``: its texts say
+  "this grid only (NAME does not declare grid_independent = True)".
 
 A refutation is re-checked in continuous semantics by the simulator when that check runs
 (``Scope.rechecked_real``); until then the text does not say it was.
@@ -52,6 +54,9 @@ class Scope:
     # Hook for the continuous simulator: None while no simulator re-executed the refuting trace,
     # True when it reproduced the violation there, False when it did not.
     rechecked_real: bool | None = None
+    # Why it holds for the grid only, when the algorithm is not grid-independent (``Algorithm.grid_bound``:
+    # a plug-in that does not claim grid independence says so); None: the words below.
+    grid_bound: str | None = None
 
     @property
     def rungs(self) -> tuple[int, ...]:
@@ -63,8 +68,8 @@ class Scope:
 
     def grid_only(self) -> str:
         """The scope of everything a grid-dependent algorithm is found to do."""
-        why = ("a decision table belongs to the grid it was made on" if self.table else
-               f"{self.algorithm} is not a function of real positions")
+        why = self.grid_bound or ("a decision table belongs to the grid it was made on" if self.table else
+                                  f"{self.algorithm} is not a function of real positions")
         where = "" if self.ladder == 1 else f", on each of {self.grids()} alone"
         return f"{GRID_ONLY}{where} ({why})"
 
@@ -73,7 +78,7 @@ def scope_of(algorithm, ticks: int, ladder: int = 1, delta: int = 1, rigid: bool
              rechecked_real: bool | None = None) -> Scope:
     """The ``Scope`` of an ``model.algorithms.registry.Algorithm`` explored on ``ticks`` (and its ladder)."""
     return Scope(algorithm.name, algorithm.grid_independent, ticks, ladder, delta, rigid,
-                 algorithm.table is not None, rechecked_real)
+                 algorithm.table is not None, rechecked_real, getattr(algorithm, "grid_bound", None))
 
 
 def holds_text(s: Scope) -> str:

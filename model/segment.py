@@ -35,7 +35,3 @@ def brute_force_cost(seg: Segment) -> int:
     """Cheapest bijection robots -> targets over all n! bijections."""
     ts = targets(seg)
     return min(sum(abs(x - t) for x, t in zip(seg.positions, perm)) for perm in permutations(ts))
-
-
-def is_done(seg: Segment) -> bool:
-    return seg.positions == targets(seg)

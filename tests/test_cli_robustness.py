@@ -320,7 +320,8 @@ def corrupted_argv(draw):
                                           "export-promela": ["--ticks", "-o"], "synthesize": ["--n", "--out", "--timeout"],
                                           "view": ["--out"], "crosscheck": ["--ticks", "--keep", "--delta"]}[cmd])))
     elif fault == "bad --algorithm":
-        argv = _with(argv, "--algorithm", draw(st.sampled_from(["nope", "", "PAPER", "table:"])))
+        argv = _with(argv, "--algorithm", draw(st.sampled_from(["nope", "", "PAPER", "table:", "nosuch.module:f", "os:path",
+                                                                "os:nope", "a b:c"])))
     elif fault == "bad --option":
         argv += ["--option", draw(st.sampled_from(["nosuch=1", "tiebreak=zzz", "noequals", "=", "tiebreak="]))]
     elif fault == "bad --scheduler":

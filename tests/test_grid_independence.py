@@ -1,6 +1,9 @@
 """Grid independence (model/algorithms/grid_independence.py, issue 24): an algorithm's decision on
-(k*C, k*m ticks) is k times its decision on (C, m), for every registered algorithm the registry calls
-grid-independent; ``repaired`` is not, and its disagreements are pinned.
+(k*C, k*m ticks) is k times its decision on (C, m), for every built-in algorithm the registry calls
+grid-independent; ``repaired`` is not, and its disagreements are pinned.  A plug-in (issue 27) gets the
+same test when it claims ``grid_independent = True``: every entry point of ``minsum_verify.algorithms``
+installed where the tests run, and the samples of tests/plugin_samples.py; one that does not claim it is
+not tested (there is nothing to check), and a false claim is caught.
 
 Every view of n = 3, 4, 5 on 4n ticks is compared exhaustively with k = 2 and 3 (each view stands for 2m
 configuration decisions: 1,320, 14,560 and 155,040 of them); n = 6 on 24 ticks by Hypothesis.  The costly
@@ -23,12 +26,23 @@ from hypothesis import strategies as st
 
 from model.algorithms.frame import CircleView, Decision
 from model.algorithms.grid_independence import Kind, all_views, compare_grids, compare_view, scaled
-from model.algorithms.registry import ALGORITHMS, Algorithm, get_algorithm
+from model.algorithms.registry import ALGORITHMS, Algorithm, get_algorithm, names
 from model.errors import InputError
 from model.geometry import Ring
+from plugin_samples import SAMPLES, install_dist  # tests/plugin_samples.py
 
 GRID_INDEPENDENT = tuple(name for name in ALGORITHMS if get_algorithm(name).grid_independent)
 GRID_DEPENDENT = tuple(name for name in ALGORITHMS if not get_algorithm(name).grid_independent)
+
+
+def plugin_names() -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """(the installed entry points, the plug-ins whose claim is checked: those of them and of the samples that
+    claim grid independence)."""
+    eps = tuple(name for name in names() if name not in ALGORITHMS)
+    return eps, tuple(name for name in eps + SAMPLES if get_algorithm(name).grid_independent)
+
+
+ENTRY_POINTS, PLUGINS = plugin_names()  # no entry point unless a distribution registers one
 
 # repaired's grid dependence as measured: (n, k) on 4n ticks -> (views that differ, views whose fine
 # decision is off the coarse grid); each view is 2 * 4n configuration decisions.  Delete this table and
@@ -47,7 +61,8 @@ SLOW_FOR_DEPENDENT = {(4, 3), (5, 2), (5, 3)}
 # of 6 robots on 24 ticks can take minutes (0,3,5,6,9,14: about 190 s; Hypothesis favours clustered views
 # such as 0,1,2,3,4,5, and 30 examples took 13 minutes), where the paper's n = 5 takes under a second.  A
 # cost annotation only: every registered algorithm is tested, these on n = 3 by default, the rest when slow.
-COSTLY = frozenset({"repaired-real"})
+# A third party's cost is unknown, and the samples add nothing at n >= 4 that n = 3 does not show: both when slow.
+COSTLY = frozenset({"repaired-real", *ENTRY_POINTS, *SAMPLES})
 
 
 @functools.cache
@@ -65,12 +80,12 @@ def _summary(name: str, n: int, k: int) -> str:
     return f"{name} is registered as grid-dependent"
 
 
-def _exhaustive_params():
-    for name in ALGORITHMS:
+def _exhaustive_params(plugins=PLUGINS, costly=COSTLY):
+    for name in (*ALGORITHMS, *plugins):
         dependent = name in GRID_DEPENDENT
         for n in (3, 4, 5):
             for k in (2, 3):
-                slow = (name in COSTLY and n >= 4) or (dependent and (n, k) in SLOW_FOR_DEPENDENT)
+                slow = (name in costly and n >= 4) or (dependent and (n, k) in SLOW_FOR_DEPENDENT)
                 marks = [pytest.mark.slow] if slow else []
                 if dependent:
                     marks.append(pytest.mark.xfail(strict=True, reason=_summary(name, n, k)))
@@ -88,7 +103,7 @@ def test_every_view_agrees_with_its_refinement(name, n, k):
 _views_6_24 = st.sets(st.integers(1, 23), min_size=5, max_size=5).map(lambda s: CircleView(24, (0, *sorted(s))))
 
 
-@pytest.mark.parametrize("name", [name for name in GRID_INDEPENDENT if name not in COSTLY])  # see COSTLY
+@pytest.mark.parametrize("name", [name for name in GRID_INDEPENDENT + PLUGINS if name not in COSTLY])  # see COSTLY
 @settings(max_examples=200, deadline=None)
 @given(view=_views_6_24, k=st.sampled_from((2, 3)))
 def test_six_robots_agree_with_their_refinement(name, view, k):
@@ -147,7 +162,25 @@ def test_registry_flag_matches_measurement(name):
 
 def test_some_algorithm_of_each_kind():
     # otherwise the parametrized tests above could silently test nothing of one kind
-    assert "paper" in GRID_INDEPENDENT and "repaired" in GRID_DEPENDENT
+    assert "paper" in GRID_INDEPENDENT and "repaired" in GRID_DEPENDENT and set(SAMPLES) <= set(PLUGINS)
+
+
+def test_a_plugins_false_claim_is_caught():
+    alg = get_algorithm("plugin_samples:fine_grids_stay")
+    assert alg.grid_independent  # claimed, and false:
+    assert {d.view for d in comparison("plugin_samples:fine_grids_stay", 3, 2).disagreements} == _moving_views(3, 12)
+
+
+def test_an_entry_point_is_tested_when_it_claims(monkeypatch, tmp_path):
+    """The parametrisation above takes every installed entry point: one that a distribution registers where the
+    tests run is among the algorithms whose claim is checked (n = 3 by default, n = 4 and 5 when slow)."""
+    install_dist(tmp_path, "ep_dist", {"ep-sample": "plugin_samples:halfway", "ep-unclaimed": "plugin_samples:unclaimed"})
+    monkeypatch.syspath_prepend(str(tmp_path))
+    eps, plugins = plugin_names()
+    assert eps == ("ep-sample", "ep-unclaimed") and "ep-sample" in plugins and "ep-unclaimed" not in plugins
+    params = [p for p in _exhaustive_params(plugins, COSTLY | set(eps)) if p.values[0] == "ep-sample"]
+    assert [(p.values[1], bool(p.marks)) for p in params] == [(3, False), (3, False), (4, True), (4, True), (5, True), (5, True)]
+    assert compare_grids(get_algorithm("ep-sample"), 3, 12, 2).disagreements == ()
 
 
 # --- the comparison can fail ------------------------------------------------------------------------------

@@ -50,9 +50,28 @@ def start_from_args(args):
     return ring_from_numbers(values, args.ticks)
 
 
-def require(cond: bool, message: str) -> None:
-    if not cond:
-        raise InputError(message)
+ALGORITHM_HELP = ("{builtins}; table:FILE, a decision table (model/algorithms/table.py gives the format); MODULE:NAME, "
+                  "your own algorithm by import path, MODULE found as Python finds it or in the current folder "
+                  "(docs/your-algorithm.md); or the name of an entry point of minsum_verify.algorithms; default paper")
+
+
+def add_algorithm_argument(p: argparse.ArgumentParser, help: str | None = None) -> None:
+    """``--algorithm`` and ``--option``, as every command that runs an algorithm takes them."""
+    from model.algorithms.registry import ALGORITHMS
+
+    p.add_argument("--algorithm", default="paper", metavar="NAME",
+                   help=help or "algorithm to check: " + ALGORITHM_HELP.format(builtins=", ".join(sorted(ALGORITHMS))))
+    p.add_argument("--option", action="append", default=[], metavar="NAME=VALUE",
+                   help="interpretation option of the paper's pseudo-code (repeatable; see README)")
+
+
+def algorithm_from_args(args, name: str | None = None):
+    """The ``model.algorithms.registry.Algorithm`` of ``--algorithm`` (or ``name``) and ``--option``: a name
+    the user typed, so a ``MODULE:NAME`` may be a file of the current folder (InputError, one line, if bad)."""
+    from model.algorithms.options import parse_option_args
+    from model.algorithms.registry import get_algorithm
+
+    return get_algorithm(args.algorithm if name is None else name, parse_option_args(args.option), search_cwd=True)
 
 
 def algorithm_names(text: str) -> list[str]:

@@ -174,9 +174,7 @@ class CheckResult:
             for v in self.solvability.starts:
                 row = out[self.classifications[v.start].subclass]
                 grids = row.setdefault("solvability", [])
-                for k, verdict in ((1, v.verdict), (2, v.finer)):
-                    if verdict is None:
-                        continue
+                for k, verdict in v.grids:
                     cell = next((g for g in grids if g["ticks"] == k * self.ticks), None)
                     if cell is None:
                         cell = {"ticks": k * self.ticks, **{s.value: 0 for s in Solvability}}
@@ -214,12 +212,6 @@ def _z3_tasks() -> list[str]:
     return sorted(tasks, key=rank)
 
 
-TABLE_NO_SEGMENT = "not explored: a decision table (table:FILE) is an algorithm for the circle"
-# --solvability decides on m and 2m ticks already, for every algorithm at once; the ladder refines one algorithm's runs.
-LADDER_NO_SOLVABILITY = ("--ladder refines the executions of one algorithm, --solvability decides what any algorithm "
-                         "can do (on m and 2m ticks): run them separately")
-
-
 def split_jobs(jobs: int, proofs: bool) -> tuple[int, int]:
     """``--jobs`` as a total of busy processes: (exploration workers, Z3 workers).  Z3 gets half (it is
     mostly the slower part), the exploration the rest; one exploration worker is this process itself.
@@ -244,8 +236,6 @@ def run_check(n: int, ticks: int, segment_length: int, settings: ExploreSettings
     if table is not None:
         table.check_grid(n, ticks)
     check_ladder(ladder, settings)
-    if ladder > 1 and solvability is not None:
-        raise InputError(LADDER_NO_SOLVABILITY)
     res = CheckResult(n, ticks, segment_length, settings, rungs=ladder, properties=tuple(properties))
     t0 = time.perf_counter()
     # The solver runs in worker processes (its share of --jobs, ``split_jobs``) while this one explores;
@@ -281,8 +271,8 @@ def run_check(n: int, ticks: int, segment_length: int, settings: ExploreSettings
             res.interrupted = res.ladder.interrupted
         if res.circle.interrupted or res.interrupted:
             res.interrupted = True
-        elif table is not None:
-            res.segment_skipped = TABLE_NO_SEGMENT
+        elif settings.algorithm.circle_only:  # a table, or a plug-in without decide_segment
+            res.segment_skipped = f"not explored: {settings.algorithm.circle_only}"
         else:
             t1 = time.perf_counter()
             res.segment = sweep("segment", segment_length, "segment")
@@ -290,11 +280,14 @@ def run_check(n: int, ticks: int, segment_length: int, settings: ExploreSettings
             res.interrupted = res.segment.interrupted
         if solvability is not None and not res.interrupted:
             from synthesis.cegar import Budget
+            from synthesis.ladder import decide_ladder
             from synthesis.plan import Scope, decide
 
             t1 = time.perf_counter()
-            res.solvability = decide(Scope(n, ticks, tuple(res.classifications), settings.scheduler, settings.delta,
-                                           settings.rigid), Budget(seconds=solvability), progress=synthesis_progress)
+            sc = Scope(n, ticks, tuple(res.classifications), settings.scheduler, settings.delta, settings.rigid)
+            # with --ladder K synthesis decides the same rungs 1..K, else m and 2m ticks
+            res.solvability = (decide_ladder(sc, ladder, Budget(seconds=solvability), progress=synthesis_progress)
+                               if ladder > 1 else decide(sc, Budget(seconds=solvability), progress=synthesis_progress))
             res.seconds["synthesis"] = time.perf_counter() - t1
         if tasks and not z3_futures and not res.interrupted:  # --jobs 1: the solver's turn now
             z3_futures = [pool.submit(_z3_task, task, n, timeout) for task in tasks]
@@ -363,11 +356,13 @@ def decide_claims(res: CheckResult, proofs: bool) -> list[LedgerRow]:
     z3_by_id = {r.id: r for r in res.z3}
     segs = [] if res.segment is None else [Segment(res.segment_length, s.positions) for s in res.segment.starts]
     out = []
-    for spec in (CLAIMS if res.solvability is None else WITH_SOLVABILITY):
+    specs = CLAIMS if res.solvability is None else WITH_SOLVABILITY
+    enumerated = _enumerate(res, specs)
+    for spec in specs:
         methods: list[ClaimResult] = []
         traces = []
         if spec.enumeration == "circle":
-            methods.append(_enumerate(res, spec))
+            methods.append(enumerated[spec.id])
         elif spec.enumeration == "segment":
             # An interrupted run checks the segment starts it explored, not all of them: at n = 50 there
             # are too many to enumerate before the deadline.
@@ -414,10 +409,12 @@ def _real_circle(res: CheckResult, spec, m: ClaimResult, traces) -> str | None:
 
 
 def _synthesised(res: CheckResult, spec) -> ClaimResult:
-    """A solvability claim decided by synthesis on both grids: refuted when a start of its classes gets the
-    other verdict on either grid, holds when every start gets its verdict on both."""
+    """A solvability claim decided by synthesis on every grid (m and 2m ticks, or the rungs of ``--ladder``):
+    refuted when a start of its classes gets the other verdict on some grid, holds when every start gets its
+    verdict on all."""
     starts = [p for p, c in res.classifications.items() if spec.hypothesis(c)]
-    grids = f"{res.ticks} and {2 * res.ticks} ticks"
+    rungs = (1, 2) if res.solvability is None else tuple(k for k, _ in res.solvability.starts[0].grids)
+    grids = ", ".join(f"{k * res.ticks}" for k in rungs[:-1]) + f" and {rungs[-1] * res.ticks} ticks"
     scope = (f"{_scope(res, 'circle')}, every decision table of candidate moves (synthesis) for each of "
              f"{len(starts)} start(s) in {'/'.join(spec.synthesis)}, on {grids}")
     if not starts:
@@ -428,15 +425,15 @@ def _synthesised(res: CheckResult, spec) -> ClaimResult:
                        "not decided: verify check --solvability decides it", vacuous=None)
     per = {v.start: v for v in res.solvability.starts}
     other = Solvability.SOLVABLE if spec.impossible else Solvability.UNSOLVABLE
-    bad = [list(s) for s in starts if other in (per[s].verdict, per[s].finer)]
-    open_ = sum(1 for s in starts if Solvability.UNKNOWN in (per[s].verdict, per[s].finer))
+    bad = [list(s) for s in starts if other in dict(per[s].grids).values()]
+    open_ = sum(1 for s in starts if Solvability.UNKNOWN in dict(per[s].grids).values())
     counts = []
-    for label, pick in ((f"{res.ticks} ticks", lambda v: v.verdict), (f"{2 * res.ticks} ticks", lambda v: v.finer)):
+    for k in rungs:
         got: dict[str, int] = {}
         for s in starts:
-            w = str(pick(per[s]))
+            w = str(dict(per[s].grids)[k])
             got[w] = got.get(w, 0) + 1
-        counts.append(f"{label}: " + ", ".join(f"{k} {v}" for k, v in sorted(got.items())))
+        counts.append(f"{k * res.ticks} ticks: " + ", ".join(f"{w} {c}" for w, c in sorted(got.items())))
     differ = [list(s) for s in starts if per[s].differs]
     note = "; ".join(counts) + (f"; the grids disagree on {differ}" if differ else "")
     verdict = Verdict.REFUTED if bad else (Verdict.UNKNOWN if open_ else Verdict.HOLDS)
@@ -448,13 +445,18 @@ def _stopped_early(sweep: SweepResult, total: int | None) -> bool:
     return sweep.interrupted and (total is None or len(sweep.starts) < total)
 
 
-def _enumerate(res: CheckResult, spec) -> ClaimResult:
+def _enumerate(res: CheckResult, specs) -> dict[str, ClaimResult]:
+    """The enumeration's result of every circle claim in ``specs``, by id: one pass over the starts, whose
+    claims share what they compute (``enumeration.decide_circles``)."""
     # After Ctrl-C the finished work must be written within the interrupt's grace (``cli.GRACE_SECONDS``),
     # and the enumeration alone takes longer than that at n = 6: it is left undecided, not run.
+    specs = [spec for spec in specs if spec.enumeration == "circle"]
     if res.interrupted:
-        return _method(res, spec, ENUMERATION, Verdict.UNKNOWN, _scope(res, "circle"), "interrupted before it ran")
-    return enumeration.decide_circle(spec, res.classifications, res.ticks, res.n, interrupted=not res.classified_all,
+        return {spec.id: _method(res, spec, ENUMERATION, Verdict.UNKNOWN, _scope(res, "circle"), "interrupted before it ran")
+                for spec in specs}
+    got = enumeration.decide_circles(specs, res.classifications, res.ticks, res.n, interrupted=not res.classified_all,
                                      max_examples=MAX_EXAMPLES, total=res.circle_total.exact)
+    return {spec.id: r for spec, r in zip(specs, got)}
 
 
 def _explored(res: CheckResult, spec) -> tuple[ClaimResult, list]:

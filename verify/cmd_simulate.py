@@ -6,15 +6,13 @@ import argparse
 import os
 import time
 
-from model.algorithms.options import parse_option_args
-from model.algorithms.registry import ALGORITHMS, get_algorithm
 from model.errors import InputError
 from model.geometry import parse_numbers, ring_from_numbers
 from scheduler_explorer.simulation.adversary import STRATEGIES
 from scheduler_explorer.domain.properties import PROPERTY_NAMES
 from scheduler_explorer.simulation.sim_trace import trace_of
 from scheduler_explorer.simulation.simulator import DEFAULT_MAX_STEPS, SimSettings, default_delta, simulate
-from verify.args import positive_int
+from verify.args import add_algorithm_argument, algorithm_from_args, positive_int
 from verify.common import check_output_file, write_json
 from verify.jsonout import dumps
 
@@ -32,11 +30,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("positions", nargs="+", help="robot positions, comma separated: ticks with --ticks, else fractions "
                                                 "of a turn (0,1/16,5/16,3/8)")
     p.add_argument("--ticks", type=positive_int, help="the start's grid; positions are then ticks")
-    p.add_argument("--algorithm", default="paper", metavar="NAME",
-                   help=f"a grid-independent algorithm ({', '.join(sorted(ALGORITHMS))} but not repaired; "
-                        "default paper)")
-    p.add_argument("--option", action="append", default=[], metavar="NAME=VALUE",
-                   help="interpretation option of the paper's pseudo-code (repeatable)")
+    add_algorithm_argument(p, "a grid-independent algorithm: paper, a bug-* variant, repaired-real, or one of yours "
+                              "(MODULE:NAME, or an entry point of minsum_verify.algorithms) that declares "
+                              "grid_independent = True (docs/your-algorithm.md); default paper")
     p.add_argument("--delta", help="δ as a fraction of a turn (e.g. 1/64); default 1/(4m), m the start's grid")
     p.add_argument("--strategy", action="append", choices=STRATEGIES,
                    help="adversary strategy (repeatable; default all, taken in turn)")
@@ -75,7 +71,7 @@ def _paths(out: str, props) -> dict[str, str]:
 def run(args, out, err) -> int:
     ring = ring_from_numbers(parse_numbers(args.positions), args.ticks)
     m = ring.ticks
-    alg = get_algorithm(args.algorithm, parse_option_args(args.option))
+    alg = algorithm_from_args(args)
     delta = _delta(args.delta, m)
     strategies = tuple(dict.fromkeys(args.strategy)) if args.strategy else STRATEGIES
     settings = SimSettings(strategies, args.runs, args.seed, delta, args.max_steps, stop_at_first=args.stop_at_first)

@@ -13,8 +13,10 @@ cannot tell the start from the middle of a run.  Dispatch:
 * I5            -> stop (option ``i5``)
 
 Every reading of an ambiguous line is an option of ``model.algorithms.options``.
-``variant`` plants a known bug for the tests of the explorer; the paper's
-algorithm is ``variant=None``.
+``MinSumUniformCircleFormation`` is the algorithm for one reading; its steps
+``free``, ``route`` and ``ranking_views`` are methods so that a planted bug
+(``model.algorithms.bugs``) is the paper's algorithm with one step wrapped.
+``plan`` and ``decide`` are the paper's algorithm itself.
 """
 
 from __future__ import annotations
@@ -27,9 +29,6 @@ from model.costs import anchored_costs, anchored_targets, polygon_through
 from model.geometry import Ring
 from model.symmetry import reflections, robots_on_line, rotation_order
 from model.views import view, view_plus
-
-VARIANTS = ("no_free_path", "longer_arc", "orientation_tie")
-
 
 @dataclass(frozen=True)
 class Move:
@@ -55,8 +54,11 @@ class Plan:
         return None
 
 
-def _route(ring: Ring, j: int, target: int, opt, variant) -> tuple[int, int] | None:
-    """(direction, distance) of robot j's free path to ``target``, or None if it has none."""
+def _route(ring: Ring, j: int, target: int, opt, free=None) -> tuple[int, int] | None:
+    """(direction, distance) of robot j's free path to ``target``, or None if it has none.
+
+    ``free(ring, j, direction, dist)`` says whether an arc is free (default: ``_free`` as option
+    ``free_path`` reads it)."""
     m, p = ring.ticks, ring.positions
     x = p[j]
     cw = (target - x) % m
@@ -73,11 +75,9 @@ def _route(ring: Ring, j: int, target: int, opt, variant) -> tuple[int, int] | N
         return None
     if opt["path"] == "shortest":
         routes = routes[:1]
+    closed = opt["free_path"] == "closed"
     for direction, dist in routes:
-        if variant == "no_free_path" or _free(ring, j, direction, dist, opt["free_path"] == "closed"):
-            if variant == "longer_arc":
-                # Checks the arc it meant to take, then travels the other one.
-                return -direction, m - dist
+        if _free(ring, j, direction, dist, closed) if free is None else free(ring, j, direction, dist):
             return direction, dist
     return None
 
@@ -94,112 +94,137 @@ def _free(ring: Ring, j: int, direction: int, dist: int, closed: bool) -> bool:
     return True
 
 
-def _candidates(ring: Ring, targets, opt, variant, exclude=()) -> list[Move]:
-    out = []
-    for j, t in enumerate(targets):
-        if j in exclude:
-            continue
-        r = _route(ring, j, t, opt, variant)
-        if r is not None:
-            out.append(Move(j, t, r[0], r[1]))
-    return out
-
-
-def _select(cands: list[Move], vs, opt, variant, frame_views) -> tuple[Move, ...]:
-    """Movers among candidates: smallest distance, then smallest view (option ``tiebreak``)."""
+def _select(cands: list[Move], key, opt) -> tuple[Move, ...]:
+    """Movers among candidates: smallest distance, then smallest view ``key[robot]`` (option ``tiebreak``)."""
     if not cands:
         return ()
-    key = (lambda mv: frame_views[mv.robot]) if variant == "orientation_tie" else (lambda mv: vs[mv.robot])
     if opt["tiebreak"] == "conjunctive":
         dmin = min(mv.distance for mv in cands)
-        vmin = min(key(mv) for mv in cands)
-        return tuple(mv for mv in cands if mv.distance == dmin and key(mv) == vmin)
-    best = min((mv.distance, key(mv)) for mv in cands)
-    return tuple(mv for mv in cands if (mv.distance, key(mv)) == best)
+        vmin = min(key[mv.robot] for mv in cands)
+        return tuple(mv for mv in cands if mv.distance == dmin and key[mv.robot] == vmin)
+    best = min((mv.distance, key[mv.robot]) for mv in cands)
+    return tuple(mv for mv in cands if (mv.distance, key[mv.robot]) == best)
 
 
 def _stop(routine: str) -> Plan:
     return Plan(routine, None, (), ())
 
 
-def plan(ring: Ring, opt: dict, variant: str | None = None) -> Plan:
-    """The decision of MinSumUniformCircleFormation for every robot of ``ring``."""
-    if ring.is_uniform():
-        return Plan("done", 0, ring.positions, ())
-    refl = reflections(ring)
-    w = rotation_order(ring)
-    costs = anchored_costs(ring)
-    best = min(costs)
-    ext = tuple(i for i, c in enumerate(costs) if c == best)
-    cls = class_of(ring, refl, w, ext)
-    n = ring.n
-    vs = [view(ring, i) for i in range(n)]
-    # The frame's own clockwise view breaks ties only where the paper's order
-    # cannot (mirror images): that choice is the adversary's, through the frame.
-    fv = [view_plus(ring, i) for i in range(n)]
+class MinSumUniformCircleFormation:
+    """The paper's algorithm for one reading of every option (``opt``: ``resolve_options``' dict).
 
-    def by_view(indices):
-        if variant == "orientation_tie":
-            return min(indices, key=lambda i: (fv[i], i))
-        return min(indices, key=lambda i: (vs[i], fv[i], i))
+    ``free``, ``route`` and ``ranking_views`` are the steps a planted bug wraps; nothing else differs."""
 
-    def single(routine: str, e: int, exclude=()) -> Plan:
-        targets = anchored_targets(ring, e)
-        cands = _candidates(ring, targets, opt, variant, exclude)
-        return Plan(routine, e, polygon_through(ring, ring.positions[e]), _select(cands, vs, opt, variant, fv))
+    def __init__(self, opt: dict):
+        self.opt = opt
 
-    if cls == "I1":
-        if len(ext) == 1:
-            return single("AsymU1dMinSumC", ext[0])
-        if opt["extremal_choice"] == "min_view":
+    def free(self, ring: Ring, j: int, direction: int, dist: int) -> bool:
+        """Whether robot j's arc of ``dist`` ticks along ``direction`` is a free path (option ``free_path``)."""
+        return _free(ring, j, direction, dist, self.opt["free_path"] == "closed")
+
+    def route(self, ring: Ring, j: int, target: int) -> tuple[int, int] | None:
+        """(direction, distance) robot j travels to ``target``, or None (options ``antipodal``, ``path``)."""
+        return _route(ring, j, target, self.opt, self.free)
+
+    def ranking_views(self, vs: list, fv: list) -> list:
+        """The view of each robot that ranks it (the extremal robot fixing the polygon, ties between
+        candidates): the paper's view ``vs``; ``fv`` is each robot's clockwise view in this frame."""
+        return vs
+
+    def candidates(self, ring: Ring, targets, exclude=()) -> list[Move]:
+        out = []
+        for j, t in enumerate(targets):
+            if j in exclude:
+                continue
+            r = self.route(ring, j, t)
+            if r is not None:
+                out.append(Move(j, t, r[0], r[1]))
+        return out
+
+    def plan(self, ring: Ring) -> Plan:
+        """The decision of MinSumUniformCircleFormation for every robot of ``ring``."""
+        opt = self.opt
+        if ring.is_uniform():
+            return Plan("done", 0, ring.positions, ())
+        refl = reflections(ring)
+        w = rotation_order(ring)
+        costs = anchored_costs(ring)
+        best = min(costs)
+        ext = tuple(i for i, c in enumerate(costs) if c == best)
+        cls = class_of(ring, refl, w, ext)
+        n = ring.n
+        vs = [view(ring, i) for i in range(n)]
+        # The frame's own clockwise view breaks ties only where the paper's order
+        # cannot (mirror images): that choice is the adversary's, through the frame.
+        fv = [view_plus(ring, i) for i in range(n)]
+        key = self.ranking_views(vs, fv)
+
+        def by_view(indices):
+            return min(indices, key=lambda i: (key[i], fv[i], i))
+
+        def single(routine: str, e: int, exclude=()) -> Plan:
+            cands = self.candidates(ring, anchored_targets(ring, e), exclude)
+            return Plan(routine, e, polygon_through(ring, ring.positions[e]), _select(cands, key, opt))
+
+        if cls == "I1":
+            if len(ext) == 1:
+                return single("AsymU1dMinSumC", ext[0])
+            if opt["extremal_choice"] == "min_view":
+                return single("AsymM1dMinSumC", by_view(ext))
+            return self._min_free_distance(ring, ext, vs, fv, key)
+        if cls == "I2":
+            on_line = [i for i in robots_on_line(ring, refl[0]) if i in ext]
+            # Two robots on the line are antipodal, hence on one polygon with the
+            # same assignment; either gives the same plan.
+            return single("SymU1dMinSumC", min(on_line))
+        if cls in ("I3", "I6"):
+            if opt["unsolvable"] == "stop":
+                return _stop("stop:" + cls)
             return single("AsymM1dMinSumC", by_view(ext))
-        return _min_free_distance(ring, ext, vs, fv, opt, variant)
-    if cls == "I2":
-        on_line = [i for i in robots_on_line(ring, refl[0]) if i in ext]
-        # Two robots on the line are antipodal, hence on one polygon with the
-        # same assignment; either gives the same plan.
-        return single("SymU1dMinSumC", min(on_line))
-    if cls in ("I3", "I6"):
-        if opt["unsolvable"] == "stop":
-            return _stop("stop:" + cls)
-        return single("AsymM1dMinSumC", by_view(ext))
-    if cls == "I5":
-        if opt["i5"] == "stop":
-            return _stop("stop:I5")
-        on_lines = sorted({i for c in refl for i in robots_on_line(ring, c) if i in ext})
-        return single("SymU1dMinSumC", by_view(on_lines))
-    # I4: extremal robots stay; the polygon is that of the extremal robot of
-    # smallest view (all robots of one rotational class give the same polygon).
-    e = by_view(ext)
-    targets = anchored_targets(ring, e)
-    cands = _candidates(ring, targets, opt, variant, exclude=set(ext))
-    if opt["rotsym_movers"] == "all_free":
-        moves = tuple(cands)
-    else:
-        moves = _select(cands, vs, opt, variant, fv)
-    return Plan("RotSymM1dMinSumC", e, polygon_through(ring, ring.positions[e]), moves)
+        if cls == "I5":
+            if opt["i5"] == "stop":
+                return _stop("stop:I5")
+            on_lines = sorted({i for c in refl for i in robots_on_line(ring, c) if i in ext})
+            return single("SymU1dMinSumC", by_view(on_lines))
+        # I4: extremal robots stay; the polygon is that of the extremal robot of
+        # smallest view (all robots of one rotational class give the same polygon).
+        e = by_view(ext)
+        cands = self.candidates(ring, anchored_targets(ring, e), exclude=set(ext))
+        if opt["rotsym_movers"] == "all_free":
+            moves = tuple(cands)
+        else:
+            moves = _select(cands, key, opt)
+        return Plan("RotSymM1dMinSumC", e, polygon_through(ring, ring.positions[e]), moves)
+
+    def _min_free_distance(self, ring, ext, vs, fv, key) -> Plan:
+        best = None
+        for e in sorted(ext, key=lambda i: (vs[i], fv[i], i)):
+            cands = self.candidates(ring, anchored_targets(ring, e))
+            d = min((mv.distance for mv in cands), default=None)
+            if d is not None and (best is None or d < best[0]):
+                best = (d, e, cands)
+        if best is None:
+            e = min(ext, key=lambda i: (vs[i], fv[i], i))
+            return Plan("AsymM1dMinSumC", e, polygon_through(ring, ring.positions[e]), ())
+        _, e, cands = best
+        return Plan("AsymM1dMinSumC", e, polygon_through(ring, ring.positions[e]), _select(cands, key, self.opt))
+
+    def decide(self, view_: CircleView) -> Decision | None:
+        """One robot's Look-Compute: its view in its own frame -> a move in that frame, or None."""
+        ring = Ring(view_.ticks, view_.offsets)
+        me = ring.positions.index(0)
+        p = self.plan(ring)
+        mv = p.move_of(me)
+        if mv is None:
+            return None
+        return Decision(mv.target, mv.direction, p.polygon, p.routine)
 
 
-def _min_free_distance(ring, ext, vs, fv, opt, variant) -> Plan:
-    best = None
-    for e in sorted(ext, key=lambda i: (vs[i], fv[i], i)):
-        cands = _candidates(ring, anchored_targets(ring, e), opt, variant)
-        d = min((mv.distance for mv in cands), default=None)
-        if d is not None and (best is None or d < best[0]):
-            best = (d, e, cands)
-    if best is None:
-        e = min(ext, key=lambda i: (vs[i], fv[i], i))
-        return Plan("AsymM1dMinSumC", e, polygon_through(ring, ring.positions[e]), ())
-    _, e, cands = best
-    return Plan("AsymM1dMinSumC", e, polygon_through(ring, ring.positions[e]), _select(cands, vs, opt, variant, fv))
+def plan(ring: Ring, opt: dict) -> Plan:
+    """The paper's decision for every robot of ``ring`` (``opt``: every option in force)."""
+    return MinSumUniformCircleFormation(opt).plan(ring)
 
 
-def decide(view_: CircleView, opt: dict, variant: str | None = None) -> Decision | None:
-    """One robot's Look-Compute: its view in its own frame -> a move in that frame, or None."""
-    ring = Ring(view_.ticks, view_.offsets)
-    me = ring.positions.index(0)
-    p = plan(ring, opt, variant)
-    mv = p.move_of(me)
-    if mv is None:
-        return None
-    return Decision(mv.target, mv.direction, p.polygon, p.routine)
+def decide(view_: CircleView, opt: dict) -> Decision | None:
+    """The paper's decision for one robot, from its view."""
+    return MinSumUniformCircleFormation(opt).decide(view_)

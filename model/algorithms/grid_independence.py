@@ -33,7 +33,7 @@ from itertools import combinations
 from math import comb
 
 from model.algorithms.frame import CircleView, Decision
-from model.algorithms.registry import Algorithm
+from model.algorithms.protocol import Algorithm
 from model.errors import InputError
 from model.geometry import Ring
 
@@ -129,7 +129,10 @@ def compare_view(algorithm: Algorithm, view: CircleView, k: int) -> Disagreement
 
 
 def compare_grids(algorithm: Algorithm, n: int, ticks: int, k: int) -> GridComparison:
-    """Every decision of n robots on ``ticks`` ticks against the same on k * ``ticks`` ticks (module docstring)."""
+    """Every decision of n robots on ``ticks`` ticks against the same on k * ``ticks`` ticks (module docstring).
+
+    ``algorithm``: any algorithm of ``model.algorithms.protocol`` (a registered one, ``get_algorithm(name)``,
+    or your own object); an empty ``disagreements`` is what ``grid_independent = True`` claims."""
     if not isinstance(k, int) or k < 2:
         raise InputError(f"the refinement factor must be an integer of at least 2, got {k!r}")
     if not isinstance(n, int) or n < 2:
@@ -137,4 +140,5 @@ def compare_grids(algorithm: Algorithm, n: int, ticks: int, k: int) -> GridCompa
     if not isinstance(ticks, int) or ticks < n or ticks % n != 0:
         raise InputError(f"the tick count must be a multiple of n = {n}, got {ticks!r}")
     found = tuple(d for v in all_views(n, ticks) if (d := compare_view(algorithm, v, k)) is not None)
-    return GridComparison(algorithm.name, n, ticks, k, comb(ticks - 1, n - 1), found)
+    name = getattr(algorithm, "name", None) or type(algorithm).__name__
+    return GridComparison(name, n, ticks, k, comb(ticks - 1, n - 1), found)

@@ -20,7 +20,7 @@ from __future__ import annotations
 from fractions import Fraction
 from math import gcd, lcm
 
-from model.algorithms.registry import Algorithm
+from model.algorithms.registry import ALGORITHMS, Algorithm
 from model.costs import anchored_costs, d_star, matching_cost
 from model.errors import InputError
 from model.geometry import Ring
@@ -34,7 +34,7 @@ ONE = Fraction(1)
 def refuse_grid_dependent(alg: Algorithm) -> None:
     """InputError (one line) unless ``alg`` is a function of real positions."""
     if not alg.grid_independent:
-        why = ("a decision table belongs to the grid it was made on" if alg.table is not None
+        why = (alg.grid_bound if alg.table is not None or alg.name not in ALGORITHMS
                else "its decision on a finer grid is not the scaled decision")
         raise InputError(f"algorithm '{alg.name}' is grid-dependent ({why}), so it has no decision on real positions")
 

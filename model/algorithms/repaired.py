@@ -55,7 +55,9 @@ import functools
 from itertools import product
 
 from model.algorithms.circle import Move, Plan, _free
-from model.algorithms.frame import CircleView, Decision
+from model.algorithms.frame import CircleView, Decision, SegmentView
+from model.algorithms.line import OneDimMinSumL
+from model.algorithms.options import resolve_options
 from model.costs import is_invariant, polygon_through
 from model.geometry import IDENTITY, Ring
 from model.symmetry import symmetry_group
@@ -329,3 +331,22 @@ def decide(view_: CircleView) -> Decision | None:
     if mv is None:
         return None
     return Decision(mv.target, mv.direction, p.polygon, p.routine)
+
+
+class Repaired:
+    """``--algorithm repaired`` (``model.algorithms.protocol``): ``decide`` on the circle, 1dMinSumL as the
+    default options read it on the segment.  It takes no options (it is not the paper's text), and it is
+    not grid-independent: its decision on a refined grid is not always the scaled one
+    (tests/test_grid_independence.py pins where)."""
+
+    grid_independent = False
+    _line = OneDimMinSumL(resolve_options())
+
+    def decide_circle(self, view: CircleView) -> Decision | None:
+        return decide(view)
+
+    def decide_segment(self, view: SegmentView) -> Decision | None:
+        return self._line.decide(view)
+
+
+REPAIRED = Repaired()

@@ -33,7 +33,9 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 from model.algorithms.repaired_boxes import symmetric_box_moves_polygon
-from model.algorithms.frame import CircleView, Decision
+from model.algorithms.frame import CircleView, Decision, SegmentView
+from model.algorithms.line import OneDimMinSumL
+from model.algorithms.options import resolve_options
 from model.algorithms.repaired_geometry import (
     HALF, ONE, Sym, canonical_rotation, cost, cost_end_of_full_rate, d_star, invariant_offsets,
     is_invariant, moved, optimal_set, rate, symmetries, vertices, view, view_plus,
@@ -261,22 +263,15 @@ def _in_optimal(q, opt, n) -> bool:
 
 
 def _leads(pos, theta, x, d) -> bool:
-    """Whether the robot at ``x`` moving ``d`` towards ``theta`` ranks first in ``pos`` before consistency."""
-    return (theta, x, d) in _leaders(tuple(sorted(pos)))
-
-
-@functools.lru_cache(maxsize=1 << 15)
-def _leaders(pos) -> frozenset:
-    group = symmetries(pos)
-    best, opt, adm = _admissible(pos, group)
-    keys = []
-    for q, allowed in adm.items():
-        for left, mv in _candidates(pos, q, best, opt, allowed):
-            keys.append((_static_key(pos, q, group, left, mv, best), q, pos[mv.robot], mv.direction))
-    if not keys:
-        return frozenset()
-    top = min(k[0] for k in keys)
-    return frozenset(k[1:] for k in keys if k[0] == top)
+    """Whether the robot at ``x`` moving ``d`` towards ``theta`` is among the movers that the ranking
+    alone takes in the symmetric configuration ``pos`` (rule 5's check of movers together included,
+    consistency not).  Not "ranks first by the key": when the first pair fails rule 5 the pair that
+    does move is the one a run can have under way (0,2,14,16 @ 32: the pair 0, 16 ranks first, the
+    pair 2, 14 moves, and reading 0,3,12,16 as the other pair's move deadlocked the start)."""
+    srt = tuple(sorted(pos))
+    p = plan(srt, False)  # a symmetric pos has no catch-up candidates, so this does not recurse
+    return p.routine == ROUTINE and p.theta == theta and any(
+        srt[mv.robot] == x and mv.direction == d for mv in p.moves)
 
 
 def _lagging(pos, best):
@@ -304,6 +299,7 @@ def _signature(pos, theta, vs) -> tuple:
     return min(out)
 
 
+@functools.lru_cache(maxsize=1 << 15)
 def together(pos, theta, c: Fraction, moves: tuple[RMove, ...], ahead: bool = False) -> bool:
     """Whether robots that move at once stay safe however far each has got (rule 5): no two meet, the
     cost of the polygon falls by the progress made (decided at the far corner of the box of partial
@@ -403,6 +399,25 @@ def plan(pos: tuple[Fraction, ...], checked: bool = True, assumed: frozenset = f
 
 @functools.lru_cache(maxsize=1 << 16)
 def _plan_at(pos: tuple[Fraction, ...], checked: bool, assumed: frozenset = frozenset()) -> RPlan:
+    ranked = _ranked(pos)
+    if isinstance(ranked, RPlan):
+        return ranked
+    best = d_star(pos)
+    for q, left, mv, moves in ranked:
+        # rule 5 before rule 4, the dearer check: the rule takes a candidate only if it passes both
+        if len(moves) > 1 and not together(pos, q, best, moves):
+            continue
+        if checked and left != (0, 1) and not _consistent(pos, q, best, mv, assumed):
+            continue
+        return RPlan(ROUTINE, q, moves)
+    return RPlan("stop:no-candidate", None, ())
+
+
+@functools.lru_cache(maxsize=1 << 16)
+def _ranked(pos: tuple[Fraction, ...]):
+    """The candidates of ``pos`` in rank order, each with its movers (rule 5); or the plan when there
+    is nothing to rank.  Kept apart from the lookahead's hypothesis, so that every hypothesis under
+    which one configuration is planned shares it."""
     n = len(pos)
     side = Fraction(1, n)
     if all((pos[(i + 1) % n] - pos[i]) % ONE == side for i in range(n)):
@@ -428,17 +443,14 @@ def _plan_at(pos: tuple[Fraction, ...], checked: bool, assumed: frozenset = froz
             key = (1,) + _static_key(pos, q, group, left, mv, best) + (vs[mv.robot],)
             ranked.append((key, sig, (fv[mv.robot], -mv.direction), q, left, mv))
     ranked.sort(key=lambda r: r[:3])
+    out = []
     for rank, sig, _, q, left, mv in ranked:
-        if checked and left != (0, 1) and not _consistent(pos, q, best, mv, assumed):
-            continue
         moves = {}
         for r2, s2, _, q2, _, mv2 in ranked:
             if r2 == rank and s2 == sig and q2 == q and mv2.robot not in moves:
                 moves[mv2.robot] = mv2
-        if len(moves) > 1 and not together(pos, q, best, tuple(moves.values())):
-            continue
-        return RPlan(ROUTINE, q, tuple(moves[j] for j in sorted(moves)))
-    return RPlan("stop:no-candidate", None, ())
+        out.append((q, left, mv, tuple(moves[j] for j in sorted(moves))))
+    return tuple(out)
 
 
 # How many moves the lookahead's hypothesis may hold: a chain longer than that compares its last
@@ -493,3 +505,21 @@ def decide(view_: CircleView) -> Decision | None:
 
 def _ticks(x: Fraction) -> int | Fraction:
     return x.numerator if x.denominator == 1 else x
+
+
+class RepairedReal:
+    """``--algorithm repaired-real`` (``model.algorithms.protocol``): ``decide`` on the circle, 1dMinSumL as
+    the default options read it on the segment; no options.  Grid-independent: every position is a
+    fraction of a turn, so the grid only names the points (tests/test_grid_independence.py)."""
+
+    grid_independent = True
+    _line = OneDimMinSumL(resolve_options())
+
+    def decide_circle(self, view: CircleView) -> Decision | None:
+        return decide(view)
+
+    def decide_segment(self, view: SegmentView) -> Decision | None:
+        return self._line.decide(view)
+
+
+REPAIRED_REAL = RepairedReal()

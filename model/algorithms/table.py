@@ -51,9 +51,14 @@ class DecisionTable:
         if ticks != self.ticks or n != self.n:
             raise InputError(f"the decision table is for {self.n} robots on {self.ticks} ticks, not {n} on {ticks}")
 
+    # As an algorithm (``model.algorithms.protocol``): for the circle only, and made for one grid.
+    grid_independent = False
+
     def decide(self, view: CircleView) -> Decision | None:
         self.check_grid(len(view.offsets), view.ticks)
         return self._by_view.get(view.offsets)
+
+    decide_circle = decide
 
     def to_json(self) -> dict:
         return {"format": TABLE_FORMAT, "ticks": self.ticks, "n": self.n,
