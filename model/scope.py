@@ -32,7 +32,7 @@ from model.verdicts import Verdict
 GRID_ONLY = "this grid only"
 SEES = "its Looks see robots only at such points"
 RECHECKED = "re-checked by the simulator"
-NOT_REPRODUCED = "the continuous simulator did not reproduce it"
+NOT_REPRODUCED = "the continuous simulator did not reproduce"
 UNDECIDED = "undecided on the real circle"
 
 

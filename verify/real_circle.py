@@ -31,7 +31,7 @@ def real_circle_groups(res) -> dict[str, list[str]]:
 def algorithm_kind(res) -> str:
     alg = res.settings.algorithm
     return (f"algorithm {alg.name}, " + ("a function of real positions" if alg.grid_independent else
-                                         "whose decisions depend on the grid"))
+                                         "not claimed to be a function of real positions"))
 
 
 def off_grid_starts(res) -> list[tuple[int, ...]]:
