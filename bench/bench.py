@@ -33,6 +33,11 @@ symmetry reduction (SPIN has none here), and reports pan's stored states per
 second of search time -- compiling pan is not counted -- and how many of
 the K starts agree with the explorer state for state.
 
+``--check N:M`` (repeatable) times instead the whole ``verify check --n N --ticks M --no-proofs --jobs 1``,
+and ``--check N`` the whole ``verify check --n N --jobs 1`` (proofs included), each ``--runs`` times in a
+fresh process: the CPU time (user + sys, of the command and of every process it started) and the wall
+time, with their spread; the CPU time means something on a loaded machine, the wall time does not.
+
 ``--json FILE`` also writes the table, with the command, the date, the commit and the machine, as a
 ``minsum-verify/bench-result@1`` record (bench/results_doc.py), so that docs/results.md can be
 rendered from it:
@@ -48,6 +53,8 @@ import multiprocessing
 import os
 import resource
 import shlex
+import subprocess
+import tempfile
 import sys
 import time
 from pathlib import Path
@@ -124,6 +131,39 @@ def timed(n, m, settings, jobs, starts=None, shared=False, joint=None):
     return out if joint else out[:7]
 
 
+def check_command(spec: str) -> list[str]:
+    """``verify check``'s arguments for ``--check N:M`` (no proofs) or ``--check N`` (with proofs)."""
+    n, _, m = spec.partition(":")
+    return ["check", "--n", str(int(n)), "--jobs", "1", "--quiet"] + (["--ticks", str(int(m)), "--no-proofs"] if m else [])
+
+
+def time_check(args: list[str]) -> tuple[float, float, int]:
+    """(CPU seconds, wall seconds, exit code) of one ``verify`` command in a fresh process; the CPU time
+    is user + sys of the process and of every process it waited for."""
+    with tempfile.TemporaryDirectory() as out:
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        t = time.perf_counter()
+        done = subprocess.run([sys.executable, "-m", "verify.cli", *args, "--out", out], stdout=subprocess.DEVNULL,
+                              cwd=Path(__file__).resolve().parents[1])
+        wall = time.perf_counter() - t
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return cpu, wall, done.returncode
+
+
+def check_rows(specs: list[str], runs: int) -> None:
+    print("| command | runs | CPU s (min / median / max) | wall s (min / median / max) | exit |")
+    print("|---|---|---|---|---|")
+    for spec in specs:
+        args = check_command(spec)
+        got = [time_check(args) for _ in range(runs)]
+        cpu, wall = sorted(g[0] for g in got), sorted(g[1] for g in got)
+        spread = " / ".join
+        print(f"| verify {' '.join(args)} | {runs} | {spread(f'{x:.2f}' for x in (cpu[0], cpu[len(cpu) // 2], cpu[-1]))} | "
+              f"{spread(f'{x:.1f}' for x in (wall[0], wall[len(wall) // 2], wall[-1]))} | "
+              f"{','.join(sorted({str(g[2]) for g in got}))} |", flush=True)
+
+
 def spin_row(n, m, alg, starts) -> list[str] | None:
     """The SPIN row's cells for these starts, or None when SPIN cannot run here."""
     sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -185,7 +225,18 @@ def main(argv=None) -> int:
     p.add_argument("--json", metavar="FILE", type=Path,
                    help="also write the table as a result record for docs/results.md (bench/results_doc.py)")
     p.add_argument("--machine", metavar="NOTE", help="with --json: what else ran on the machine (cores and load are added)")
+    p.add_argument("--check", action="append", default=[], metavar="N[:M]",
+                   help="time the whole verify check --n N --ticks M --no-proofs --jobs 1 (N alone: with proofs, "
+                        "default ticks) in a fresh process, instead of the sweeps (repeatable)")
+    p.add_argument("--runs", type=int, default=3, help="with --check: runs of each command (default 3)")
     args = p.parse_args(argv)
+    if args.check:
+        try:
+            [check_command(c) for c in args.check]
+        except ValueError:
+            p.error("--check takes N or N:M, e.g. 5:30")
+        check_rows(args.check, args.runs)
+        return 0
     started = time.time()
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)

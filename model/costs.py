@@ -81,7 +81,16 @@ def matching_cost(positions, vertices, m) -> Fraction | int:
     """
     n = len(positions)
     ps, vs = sorted(positions), sorted(vertices)
-    return min(sum(arc_dist(ps[j], vs[(j + s) % n], m) for j in range(n)) for s in range(n))
+    # arc_dist inlined: the loops call this for every goal state they reach
+    best = None
+    for s in range(n):
+        tot = 0
+        for j in range(n):
+            d = (vs[(j + s) % n] - ps[j]) % m
+            tot += d if d <= m - d else m - d
+        if best is None or tot < best:
+            best = tot
+    return best
 
 
 def brute_matching_cost(positions, vertices, m):
@@ -133,18 +142,21 @@ def invariant_optimal_polygons(ring: Ring, group: tuple[Transform, ...]) -> tupl
     ends at polygons through robots).
     """
     m, n = ring.ticks, ring.n
-    best = d_star(ring)
     refl = [g for g in group if g.sign == -1]
     if not refl:
         return optimal_polygons(ring)
-    c = refl[0].shift
-    half_side = Fraction(m, 2 * n)
+    # In doubled ticks, where the half ticks are integers: exact without Fractions, which made this
+    # most of ``classify``'s time.  A candidate vertex c/2 + k m/(2n) is c + k m/n there.
+    mm, c, side = 2 * m, refl[0].shift, ring.side
+    ps = [2 * x for x in ring.positions]
+    best2 = 2 * d_star(ring)
     out = set()
     for k in range(2 * n):
-        x = (Fraction(c, 2) + k * half_side) % m
-        verts = polygon_through(ring, x)
-        if not is_invariant(verts, group, m):
+        x = (c + k * side) % mm
+        verts = sorted((x + j * 2 * side) % mm for j in range(n))
+        vs = set(verts)
+        if not all({(g.sign * v + 2 * g.shift) % mm for v in verts} == vs for g in group):
             continue
-        if matching_cost(ring.positions, verts, m) == best:
-            out.add(tuple(int(v) if v.denominator == 1 else v for v in verts))
+        if matching_cost(ps, verts, mm) == best2:
+            out.add(tuple(v // 2 if v % 2 == 0 else Fraction(v, 2) for v in verts))
     return tuple(sorted(out))

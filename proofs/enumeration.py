@@ -36,22 +36,23 @@ def _half_grid_costs(ring: Ring) -> list[tuple[Fraction, int]]:
     The cheapest matching keeps the cyclic order (``model.costs.matching_cost``;
     the tests check it against all n! bijections).
     """
+    return [(Fraction(k, 2), c) for k, c in enumerate(_doubled_costs(ring))]
+
+
+def _doubled_costs(ring: Ring) -> list[int]:
+    """``_half_grid_costs``' costs, rotation k / 2 at index k."""
     m, n = ring.ticks, ring.n
     mm, side2 = 2 * m, 2 * m // n
-    ps = [2 * x for x in ring.positions]
-    out = []
-    for k in range(side2):
-        vs = sorted((k + j * side2) % mm for j in range(n))
-        best = None
-        for s in range(n):
-            c = 0
-            for j in range(n):
-                d = (vs[(j + s) % n] - ps[j]) % mm
-                c += d if d <= mm - d else mm - d
-            if best is None or c < best:
-                best = c
-        out.append((Fraction(k, 2), best))
-    return out
+    arc = [d if d <= mm - d else mm - d for d in range(mm)]
+    # Robot j matched to vertex j + s of rotation k (vertex i at k + i side2) is t + a_j away, where
+    # t = k + s side2 and a_j = j side2 - 2 x_j: as (k, s) runs over every rotation and shift, t runs over
+    # every doubled tick once, so all the costs are the sum of n rotated copies of the distance table.
+    rows = []
+    for j, x in enumerate(ring.positions):
+        a = (j * side2 - 2 * x) % mm
+        rows.append(arc[a:] + arc[:a])
+    total = [sum(col) for col in zip(*rows)]
+    return [min(total[k::side2]) for k in range(side2)]
 
 
 def _optimal_assignments(ring: Ring):
@@ -60,75 +61,114 @@ def _optimal_assignments(ring: Ring):
     ``targets[j]`` is robot j's vertex.  The optimum is the grid's own (not D*, so that r-2:value's
     failure would not hide assignments).  Half-tick rotations suffice: an optimal polygon between two
     of them lies on a flat stretch whose ends are optimal too, and one end is a non-integer half tick,
-    a polygon no robot is on (so no assignment onto it fixes a robot or is anchored).  Bijections are
-    enumerated depth first, cut off as soon as the partial cost exceeds the optimum.
+    a polygon no robot is on (so no assignment onto it fixes a robot or is anchored).
     """
-    m, n = ring.ticks, ring.n
-    mm, side2 = 2 * m, 2 * m // n
-    ps = [2 * x for x in ring.positions]
-    costs = _half_grid_costs(ring)
-    best2 = min(c for _, c in costs)
-    for theta, cost2 in costs:
-        if cost2 != best2:
-            continue
-        vs = [(int(2 * theta) + j * side2) % mm for j in range(n)]
-        dist = [[min((v - p) % mm, (p - v) % mm) for v in vs] for p in ps]
-        floor = [0] * (n + 1)  # a lower bound on the cost of robots j.. (each to its nearest vertex)
-        for j in range(n - 1, -1, -1):
-            floor[j] = floor[j + 1] + min(dist[j])
-        chosen: list[int] = []
-        used = [False] * n
-
-        def extend(j, acc):
-            if j == n:
-                yield tuple(chosen)
-                return
-            for k in range(n):
-                if not used[k] and acc + dist[j][k] + floor[j + 1] <= best2:
-                    used[k] = True
-                    chosen.append(k)
-                    yield from extend(j + 1, acc + dist[j][k])
-                    chosen.pop()
-                    used[k] = False
-
-        polygon = tuple(sorted(Fraction(v, 2) for v in vs))
-        for perm in extend(0, 0):
-            yield polygon, tuple(Fraction(vs[k], 2) for k in perm)
+    for polygon2, targets2 in StartFacts(ring).optimal_assignments:
+        yield tuple(Fraction(v, 2) for v in polygon2), tuple(Fraction(t, 2) for t in targets2)
 
 
-def _tidy(q: Fraction):
-    return int(q) if q.denominator == 1 else q
+class StartFacts:
+    """What several checks of one start share, each computed on its first use and kept for the start's
+    other claims (``decide_circles``): the half-tick costs and the optimal assignments.
+    Points are in doubled ticks (half ticks are integers there)."""
+
+    def __init__(self, ring: Ring):
+        self.ring = ring
+        self._costs: list[int] | None = None
+        self._assignments: tuple | None = None
+
+    @property
+    def costs2(self) -> list[int]:
+        if self._costs is None:
+            self._costs = _doubled_costs(self.ring)
+        return self._costs
+
+    @property
+    def best2(self) -> int:
+        """2 x the grid's optimum over every rotation of the n-gon and every bijection."""
+        return min(self.costs2)
+
+    @property
+    def optimal_assignments(self) -> tuple:
+        """``_optimal_assignments``' (polygon, targets) in doubled ticks, sorted polygon, in its order.
+        Bijections are enumerated depth first, cut off as soon as the partial cost exceeds the optimum."""
+        if self._assignments is None:
+            self._assignments = tuple(self._assign())
+        return self._assignments
+
+    def _assign(self):
+        ring = self.ring
+        m, n = ring.ticks, ring.n
+        mm, side2 = 2 * m, 2 * m // n
+        ps = [2 * x for x in ring.positions]
+        best2 = self.best2
+        for k, cost2 in enumerate(self.costs2):
+            if cost2 != best2:
+                continue
+            vs = [(k + j * side2) % mm for j in range(n)]
+            dist = [[min((v - p) % mm, (p - v) % mm) for v in vs] for p in ps]
+            floor = [0] * (n + 1)  # a lower bound on the cost of robots j.. (each to its nearest vertex)
+            for j in range(n - 1, -1, -1):
+                floor[j] = floor[j + 1] + min(dist[j])
+            chosen: list[int] = []
+            used = [False] * n
+
+            def extend(j, acc):
+                if j == n:
+                    yield tuple(chosen)
+                    return
+                for k in range(n):
+                    if not used[k] and acc + dist[j][k] + floor[j + 1] <= best2:
+                        used[k] = True
+                        chosen.append(k)
+                        yield from extend(j + 1, acc + dist[j][k])
+                        chosen.pop()
+                        used[k] = False
+
+            polygon = tuple(sorted(vs))
+            for perm in extend(0, 0):
+                yield polygon, tuple(vs[k] for k in perm)
 
 
-def _assignment_witness(ring: Ring, polygon, targets, what: str) -> dict:
-    return {"text": f"the assignment robot -> vertex {[[x, _tidy(t)] for x, t in zip(ring.positions, targets)]} onto "
-                    f"the polygon {[_tidy(v) for v in polygon]} has minimal cost and {what}",
-            "polygon": [_tidy(v) for v in polygon],
-            "assignment": [[x, _tidy(t)] for x, t in zip(ring.positions, targets)]}
+def _half(v2: int):
+    """A point in doubled ticks as a tick count: an int, or a Fraction on a half tick."""
+    return v2 // 2 if v2 % 2 == 0 else Fraction(v2, 2)
 
 
-def r02_literal(c: Classification):
+def _assignment_witness(ring: Ring, polygon2, targets2, what: str) -> dict:
+    pairs = [[x, _half(t)] for x, t in zip(ring.positions, targets2)]
+    poly = [_half(v) for v in polygon2]
+    return {"text": f"the assignment robot -> vertex {pairs} onto the polygon {poly} has minimal cost and {what}",
+            "polygon": poly, "assignment": [[x, t] for x, t in pairs]}
+
+
+def _facts(c: Classification, s: StartFacts | None) -> StartFacts:
+    return StartFacts(c.ring) if s is None else s
+
+
+def r02_literal(c: Classification, s: StartFacts | None = None):
     """Result r-02 as written: every optimal assignment leaves some robot where it is."""
     ring = c.ring
-    for polygon, targets in _optimal_assignments(ring):
-        if all(x != t for x, t in zip(ring.positions, targets)):
+    ps = [2 * x for x in ring.positions]
+    for polygon, targets in _facts(c, s).optimal_assignments:
+        if all(x != t for x, t in zip(ps, targets)):
             return _assignment_witness(ring, polygon, targets, "moves every robot")
     return None
 
 
-def r2_literal(c: Classification):
+def r2_literal(c: Classification, s: StartFacts | None = None):
     """Result r-2 as written: every minimal-cost assignment is one of the n anchored assignments."""
     ring = c.ring
-    anchored = {anchored_targets(ring, i) for i in range(ring.n)}
-    for polygon, targets in _optimal_assignments(ring):
-        if tuple(targets) not in anchored:
+    anchored = {tuple(2 * t for t in anchored_targets(ring, i)) for i in range(ring.n)}
+    for polygon, targets in _facts(c, s).optimal_assignments:
+        if targets not in anchored:
             return _assignment_witness(ring, polygon, targets, "is none of the n anchored assignments")
     return None
 
 
-def r02_exists(c: Classification):
+def r02_exists(c: Classification, s: StartFacts | None = None):
     """r-02 (some optimal assignment fixes a robot), i.e. the global optimum equals min_i D_{r_i}."""
-    best2 = min(cost2 for _, cost2 in _half_grid_costs(c.ring))
+    best2 = _facts(c, s).best2
     if best2 < 2 * c.d_star:
         return {"text": f"a polygon off the robots costs {Fraction(best2, 2)} < min D_r = {c.d_star}"}
     return None
@@ -137,7 +177,7 @@ def r02_exists(c: Classification):
 # The checks below see only the starts that satisfy the claim's hypothesis (``proofs.registry``).
 
 
-def l5(c: Classification):
+def l5(c: Classification, s: StartFacts | None = None):
     """Lemma l-5: a robot and its mirror image have the same anchored cost."""
     ring = c.ring
     costs = anchored_costs(ring)
@@ -148,14 +188,14 @@ def l5(c: Classification):
     return None
 
 
-def l6(c: Classification):
+def l6(c: Classification, s: StartFacts | None = None):
     """Lemma l-6: one line of symmetry and a unique optimal assignment -> the extremal robot is on the line."""
     if c.extremal[0] not in robots_on_line(c.ring, c.reflections[0]):
         return {"text": f"the only extremal robot, at {c.ring.positions[c.extremal[0]]}, is off the line"}
     return None
 
 
-def obs_two_on_los(c: Classification):
+def obs_two_on_los(c: Classification, s: StartFacts | None = None):
     """Observation obs-two-on-los: both robots on the line are extremal and lie on the same, unique, optimal n-gon."""
     ring = c.ring
     on = robots_on_line(ring, c.reflections[0])
@@ -169,14 +209,14 @@ def obs_two_on_los(c: Classification):
     return None
 
 
-def obs_multi_los(c: Classification):
+def obs_multi_los(c: Classification, s: StartFacts | None = None):
     """Observation obs-multi-los as the algorithm uses it: I5 -> the robots are already uniform."""
     if not c.uniform:
         return {"text": "an I5 start that is not a regular n-gon (alg:global-minsum stops here)"}
     return None
 
 
-def lemma_extremal_rot(c: Classification):
+def lemma_extremal_rot(c: Classification, s: StartFacts | None = None):
     """Lemma lemma-extremal-rot: in I4 all extremal robots are in one rotational class."""
     classes = [cl for cl in rotation_classes(c.ring) if set(cl) & set(c.extremal)]
     if len(classes) > 1:
@@ -185,14 +225,14 @@ def lemma_extremal_rot(c: Classification):
     return None
 
 
-def obs_rot_no_unique(c: Classification):
+def obs_rot_no_unique(c: Classification, s: StartFacts | None = None):
     """Observation obs-rot-no-unique: in I4 the optimal assignment is not unique."""
     if c.unique_optimum:
         return {"text": "an I4 start with a unique extremal robot"}
     return None
 
 
-def lemma8(c: Classification):
+def lemma8(c: Classification, s: StartFacts | None = None):
     """Lemma lemma-8: one line of symmetry through no robot -> no optimal polygon invariant under the symmetries."""
     if c.invariant_optimal_polygons:
         return {"text": "an optimal polygon is invariant under the symmetry: the symmetric-execution argument does not apply",
@@ -200,7 +240,7 @@ def lemma8(c: Classification):
     return None
 
 
-def no_invariant_optimal_polygon(c: Classification):
+def no_invariant_optimal_polygon(c: Classification, s: StartFacts | None = None):
     """thm-main:I3:premise, thm-main:I6:premise: the start has no optimal polygon invariant under its symmetries."""
     if c.invariant_optimal_polygons:
         return {"text": f"an {c.cls} start with an optimal polygon invariant under its symmetries",
@@ -208,14 +248,14 @@ def no_invariant_optimal_polygon(c: Classification):
     return None
 
 
-def invariant_optimal_polygon(c: Classification):
+def invariant_optimal_polygon(c: Classification, s: StartFacts | None = None):
     """thm-main:I1:premise, I2, I4, I5 (premises): some optimal polygon is invariant under the start's symmetries."""
     if not c.invariant_optimal_polygons:
         return {"text": f"an {c.cls} start with no optimal polygon invariant under its symmetries"}
     return None
 
 
-def l4(c: Classification):
+def l4(c: Classification, s: StartFacts | None = None):
     """Lemma l-4: when a candidate arrives, the assignment anchored at it equals the one anchored at r_e."""
     ring = c.ring
     p = plan(ring, resolve_options())
@@ -326,23 +366,38 @@ def decide_circle(claim: Claim, classifications: Mapping, ticks: int, n: int, *,
     ``interrupted``: ``classifications`` are only some of the starts (``total`` of them, when known),
     so only a counterexample decides.
     """
-    check = CHECKS[claim.id]
-    bad, applies = [], 0
+    return decide_circles([claim], classifications, ticks, n, interrupted=interrupted, max_examples=max_examples,
+                          total=total)[0]
+
+
+def decide_circles(claims, classifications: Mapping, ticks: int, n: int, *, interrupted: bool = False,
+                   max_examples: int = 20, total: int | None = None) -> list[ClaimResult]:
+    """``decide_circle`` of each claim, in one pass over the starts: the claims of one start share its
+    ``StartFacts`` (r-02, r-2 and r-2:value need the same optimal assignments), dropped after the start."""
+    checks = [(claim, CHECKS[claim.id]) for claim in claims]
+    bad: list[list] = [[] for _ in checks]
+    applies = [0] * len(checks)
     for pos, c in classifications.items():
-        if claim.hypothesis is not None and not claim.hypothesis(c):
-            continue
-        applies += 1
-        w = check(c)
-        if w is not None:
-            bad.append({"ticks": ticks, "positions": list(pos), "class": c.subclass, **w})
+        facts = StartFacts(c.ring)
+        for k, (claim, check) in enumerate(checks):
+            if claim.hypothesis is not None and not claim.hypothesis(c):
+                continue
+            applies[k] += 1
+            w = check(c, facts)
+            if w is not None:
+                bad[k].append({"ticks": ticks, "positions": list(pos), "class": c.subclass, **w})
     scope = f"n={n}, every start at {ticks} ticks ({len(classifications)} up to rotation and reflection)"
-    if interrupted and not bad:
-        return _result(claim, n, Verdict.UNKNOWN, scope, bad, max_examples,
-                       interrupted_reason(len(classifications), total, applies, "in the claim's hypothesis"),
-                       None if not applies else False)
-    vacuous = applies == 0
-    return _result(claim, n, Verdict.REFUTED if bad else Verdict.HOLDS, scope, bad, max_examples,
-                   "vacuous: no start of the class at this n and tick count" if vacuous else "", vacuous)
+    out = []
+    for (claim, _), bad_k, applies_k in zip(checks, bad, applies):
+        if interrupted and not bad_k:
+            out.append(_result(claim, n, Verdict.UNKNOWN, scope, bad_k, max_examples,
+                               interrupted_reason(len(classifications), total, applies_k, "in the claim's hypothesis"),
+                               None if not applies_k else False))
+            continue
+        vacuous = applies_k == 0
+        out.append(_result(claim, n, Verdict.REFUTED if bad_k else Verdict.HOLDS, scope, bad_k, max_examples,
+                           "vacuous: no start of the class at this n and tick count" if vacuous else "", vacuous))
+    return out
 
 
 def decide_segment(claim: Claim, segments, length: int, n: int, *, max_examples: int = 20,
