@@ -1,8 +1,9 @@
 """Benchmark of the symbolic explorer on the real circle (docs/continuous.md): states, pieces, time, memory.
 
 Run: python bench/bench_continuous.py [--n3] [--n4] [--hold START ...] [--seconds S]
-  --n3    every start of 3 robots as one region (the simplex of gaps), decision pieces computed once,
-          searched to its fixpoint (all three properties decided)
+  --n3    every start of 3 robots, region by region (``symbolic_regions``: the simplex of gaps up to rotation
+          and reflection, cut by the start decisions' pieces), each region searched to its fixpoint; one line
+          per region and a total (states and Look pieces summed, the split's own time included)
   --n4    the seven I1'' starts of 4 @ 16 whose min_sum holds on 16 ticks and fails on 32, each searched
           until it has both a min_sum violation and a deadlock (or the bound); every witness re-executed
   --hold  4 @ 16 starts (comma-separated ticks) searched towards their fixpoint, bounded by --seconds
@@ -35,22 +36,45 @@ def line(label, res, seconds, peak) -> str:
 def job(spec) -> str:
     """One measurement, in its own process (peak memory is the process's)."""
     from model.algorithms.registry import get_algorithm
-    from scheduler_explorer.symbolic.symbolic_verdicts import all_starts, decide, gaps_of, point_region
+    from scheduler_explorer.symbolic.symbolic_verdicts import decide, gaps_of, point_region
 
     label, n, start, seconds, stop_all = spec
-    region = all_starts(n) if start is None else point_region(n, gaps_of(16, start))
-    table = "global" if start is None else None
+    if start is None:
+        return regions_job(label, n, seconds)
+    region = point_region(n, gaps_of(16, start))
     t = time.perf_counter()
     try:
-        res = decide(get_algorithm("paper"), n, region, label, max_states=20_000, seconds=seconds, table=table,
-                     stop_all=stop_all)
+        res = decide(get_algorithm("paper"), n, region, label, max_states=20_000, seconds=seconds, stop_all=stop_all)
     except AssertionError as e:  # a witness that does not replay: a defect of the search, reported as such
         return f"{label}: DEFECT after {time.perf_counter() - t:.1f}s: {e}"
     dt = time.perf_counter() - t
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-    if table == "global":
-        label += f" (pieces: {res.stats.get('table_pieces')})"
     return line(label, res, dt, peak)
+
+
+def regions_job(label, n, seconds) -> str:
+    from model.algorithms.registry import get_algorithm
+    from scheduler_explorer.symbolic.symbolic_regions import combine, decide_regions, region_text, split
+    from scheduler_explorer.symbolic.symbolic_verdicts import PROPS
+
+    t = time.perf_counter()
+    regions = split(n)
+    t_split = time.perf_counter() - t
+    lines = [f"{label}: {len(regions)} regions up to rotation and reflection, split in {t_split:.1f}s"]
+    rvs = decide_regions(get_algorithm("paper"), n, seconds, 20_000, regions=regions)
+    for k, rv in enumerate(rvs, 1):
+        lines.append("  " + line(f"region {k} (dim {rv.region.dimension}) {region_text(rv.region.poly, n)}",
+                                 rv.result, rv.seconds, 0).replace(" max_rss=0MiB", ""))
+    dt = time.perf_counter() - t
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    tot = {k: sum(rv.result.stats[k] for rv in rvs) for k in ("states", "look_pieces", "subsumed", "checks")}
+    verdicts = " ".join(f"{p}={combine(rv.verdicts[p] for rv in rvs)}" for p in PROPS)
+    fix = sum(rv.result.search.complete for rv in rvs)
+    cyc = sum(rv.result.search.complete and rv.result.search.look_cycle() for rv in rvs)
+    lines.append(f"{label} total: {fix}/{len(rvs)} fixpoints states={tot['states']} look_pieces={tot['look_pieces']} "
+                 f"subsumed={tot['subsumed']} checks={tot['checks']} time={dt:.1f}s max_rss={peak / 2**20:.0f}MiB "
+                 f"look_cycles={cyc} | {verdicts}")
+    return "\n".join(lines)
 
 
 def main(argv=None) -> int:
@@ -62,7 +86,7 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     jobs = []
     if a.n3 or not (a.n4 or a.hold):
-        jobs.append(("3: every start", 3, None, a.seconds, ()))
+        jobs.append(("3: every start", 3, None, a.seconds, ()))  # seconds: per region
     if a.n4 or not (a.n3 or a.hold):
         for s in N4_STARTS:
             jobs.append((f"4: {','.join(map(str, s))} @ 16", 4, s, a.seconds, ("min_sum", "terminates")))

@@ -163,9 +163,32 @@ def zcon(c: Con):
     return got
 
 
+_NOTS: dict = {}
+
+
 def znot(c: Con):
-    e = zlin(c.lin)
-    return e <= 0 if c.op == GT else e < 0 if c.op == GE else e != 0
+    got = _NOTS.get(c)
+    if got is None:
+        e = zlin(c.lin)
+        got = e <= 0 if c.op == GT else e < 0 if c.op == GE else e != 0
+        if len(_NOTS) > 200_000:
+            _NOTS.clear()
+        _NOTS[c] = got
+    return got
+
+
+_POLY_NOTS: dict = {}
+
+
+def zoutside(b: "Poly"):
+    """The complement of ``b`` as one Z3 term (cached: a stored state is tested against every new one)."""
+    got = _POLY_NOTS.get(b)
+    if got is None:
+        got = z3.Or(*[znot(c) for c in b.cons]) if b.cons else z3.BoolVal(False)
+        if len(_POLY_NOTS) > 50_000:
+            _POLY_NOTS.clear()
+        _POLY_NOTS[b] = got
+    return got
 
 
 def frac(v) -> Fraction:
@@ -264,6 +287,5 @@ def included(a: Poly, bs) -> bool:
     """Whether ``a`` lies in the union of the polyhedra ``bs`` (unsat of a and not any b)."""
     s = z3.Solver()
     s.add(*a.z3())
-    for b in bs:
-        s.add(z3.Or(*[znot(c) for c in b.cons]) if b.cons else z3.BoolVal(False))
+    s.add(*[zoutside(b) for b in bs])
     return s.check() == z3.unsat

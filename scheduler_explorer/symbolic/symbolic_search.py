@@ -231,9 +231,14 @@ class GlobalPieces:
         self.n_pieces = {"look": sum(len(x) for x in self._look.values()), "deadlock": len(self._dead),
                          "min_sum": sum(len(x) for x in self._ms.values())}
 
-    def _meet(self, poly: Poly, conds):
+    def _meet(self, poly: Poly, conds, rare: bool = False):
+        """The conditions that meet ``poly``, each with a point; ``rare``: first ask once whether any does."""
         s = z3.Solver()
         s.add(*poly.z3())
+        if rare and conds:
+            self.stats["checks"] += 1
+            if s.check(z3.Or(*[z3.And(*c.z3()) for c in conds])) == z3.unsat:
+                return []
         out = []
         for c in conds:
             s.push()
@@ -255,10 +260,10 @@ class GlobalPieces:
         return [(c, mv) for c, mv in table if id(c) in met]
 
     def deadlocks(self, poly: Poly):
-        return self._meet(poly, self._dead)
+        return self._meet(poly, self._dead, rare=True)
 
     def min_sum(self, free: Poly, i: int, d: int):
-        return self._meet(free, self._ms[(i, d)])
+        return self._meet(free, self._ms[(i, d)], rare=True)
 
 
 def search(n: int, region: Poly, max_states: int = 5_000, stop_at_first: bool = False,
