@@ -29,9 +29,10 @@ reaches_optimum of ``verify explore``).  ``target_invariance`` is not asked
 for: it is a property of the paper's algorithm (one polygon fixed at the
 start), not of the problem.
 
-Keys the solver has not met yet take a default choice, the paper's own decision
-when it is a candidate, else "stay"; the solver prefers the default for the keys
-it has met too.  Only the speed, never the verdict, depends on this heuristic.
+Keys the solver has not met yet take a default choice, the repaired algorithm's
+decision when it is a candidate, else the paper's when it is one, else "stay"
+(``Defaults``); the solver prefers the default for the keys it has met too.  Only
+the speed, never the verdict, depends on this heuristic.
 """
 
 from __future__ import annotations
@@ -125,6 +126,8 @@ class ChoiceTable:
         key = view_key(view.offsets, self.ticks)
         return decision(view.offsets, key, self.choice(key), self.n, self.ticks)
 
+    decide_circle = decide  # the name of model.algorithms.protocol
+
     def to_json(self) -> dict:  # a trace's table; clauses replace it by the table of their literals
         return to_table(self.chosen, self.n, self.ticks).to_json()
 
@@ -132,20 +135,33 @@ class ChoiceTable:
 _MISSING = object()
 
 
-class Defaults:
-    """The default choice of a key: the paper's decision when it is a candidate, else stay (cached)."""
+# Whose decisions the solver tries first, in this order, where they are candidates: the repaired algorithm
+# solves every start synthesis found SOLVABLE on the default grids and many on finer ones
+# (docs/repaired-algorithm.md), so its table is often the first proposal and the last.
+DEFAULT_ALGORITHMS = ("repaired", "paper")
 
-    def __init__(self, n: int, m: int):
+
+class Defaults:
+    """The default choice of a key: the ``hint``'s when it is a candidate, else the first decision of
+    ``DEFAULT_ALGORITHMS`` that is one, else stay (cached)."""
+
+    def __init__(self, n: int, m: int, hint: dict[Key, Choice] | None = None):
         self.n, self.m = n, m
-        self.paper = get_algorithm("paper")
+        self.algorithms = [get_algorithm(a) for a in DEFAULT_ALGORITHMS]
+        self.hint = hint or {}
         self.cache: dict[Key, Choice] = {}
 
     def __call__(self, key: Key) -> Choice:
         got = self.cache.get(key, _MISSING)
         if got is _MISSING:
-            d = self.paper.decide_circle(CircleView(self.m, key))
-            c = None if d is None else normal(key, (d.target, d.direction), self.m)
-            got = self.cache[key] = c if c in candidates(key, self.m) else None
+            dom = candidates(key, self.m)
+            got = self.hint.get(key, _MISSING)
+            for alg in self.algorithms:
+                if got in dom:
+                    break
+                d = alg.decide_circle(CircleView(self.m, key))
+                got = None if d is None else normal(key, (d.target, d.direction), self.m)
+            got = self.cache[key] = got if got in dom else None
         return got
 
 
@@ -334,16 +350,17 @@ class _Seen:
 
 
 def synthesize(problem: Problem, budget: Budget = Budget(), progress=None, clock=time.monotonic,
-               prior: tuple[Clause, ...] = ()) -> Result:
+               prior: tuple[Clause, ...] = (), hint: dict[Key, Choice] | None = None) -> Result:
     """Run the loop (module docstring).  ``progress(iteration, clauses, keys)``, if given, is called once an
     iteration.  ``prior``: clauses learned before, on the same grid and semantics (from other starts: a
-    run's single-step facts hold whatever the starts).  An UNSOLVABLE result keeps only the clauses of an
-    unsatisfiable core, so its certificate holds the runs the proof needs."""
+    run's single-step facts hold whatever the starts).  ``hint``: choices to try first (a coarser rung's
+    table, scaled); like the defaults it changes the speed only, never the verdict.  An UNSOLVABLE result
+    keeps only the clauses of an unsatisfiable core, so its certificate holds the runs the proof needs."""
     from pysat.solvers import Solver
 
     n, m = problem.n, problem.ticks
     t0 = clock()
-    default = Defaults(n, m)
+    default = Defaults(n, m, hint)
     clauses: list[Clause] = []
     passed: dict[tuple[int, ...], _Seen] = {}
     count = {"explorations": 0, "states": 0, "iterations": 0}

@@ -62,6 +62,11 @@ class StartVerdict:
     def differs(self) -> bool:
         return self.finer is not None and self.finer != self.verdict
 
+    @property
+    def grids(self) -> tuple[tuple[int, Solvability], ...]:
+        """(factor of the ticks, verdict) on every grid decided, coarse first (as ``ladder.StartLadder``)."""
+        return ((1, self.verdict),) + (() if self.finer is None else ((2, self.finer),))
+
 
 @dataclass(frozen=True)
 class Decision:
@@ -104,9 +109,53 @@ def _unknown(r: Result, reason: str) -> Result:
                   reason, r.learned)
 
 
+def decide_rung(scope: Scope, factor: int, by_class: dict, budget: Budget, progress=None, clock=time.monotonic,
+                hint=None, prior: tuple = ()) -> tuple[dict[tuple[int, ...], Solvability], list[Result]]:
+    """Every start of ``by_class`` scaled by ``factor`` onto ``factor * scope.ticks`` ticks: on the start's own
+    grid (factor 1) each class jointly, then alone every start of a class not solved jointly; on a finer grid
+    every start alone (its verdicts are per start; a joint table there is costly and says no more).  Returns
+    the verdict of every scaled start and the results in the order decided.  ``hint(start)``, if given, is
+    the preferred table of a scaled start (``synthesize``'s ``hint``); ``prior``, clauses already known on
+    this grid (a coarser rung's, refined)."""
+    m = scope.ticks * factor
+    got: dict[tuple[int, ...], Solvability] = {}
+    results: list[Result] = []
+    learned = tuple(prior)  # the runs learned so far on this grid: their facts hold for every problem on it
+    for cls, originals in by_class.items():
+        starts = [tuple(x * factor for x in s) for s in originals]
+        if factor == 1 or len(starts) == 1:
+            if progress:
+                progress(f"{cls} on {m} ticks: {len(starts)} start(s) jointly")
+            joint = verified(synthesize(Problem(scope.n, m, tuple(starts), f"class {cls}", scope.scheduler,
+                                                scope.delta, scope.rigid), budget, clock=clock, prior=learned,
+                                        hint=hint and _merged(hint, starts)))
+            learned = joint.learned
+            results.append(joint)
+            if joint.verdict == Solvability.SOLVABLE or len(starts) == 1:
+                for s in starts:
+                    got[s] = joint.verdict
+                continue
+        for s in starts:
+            if progress:
+                progress(f"{cls} on {m} ticks: start {list(s)} alone")
+            r = verified(synthesize(Problem(scope.n, m, (s,), f"start {','.join(map(str, s))}",
+                                            scope.scheduler, scope.delta, scope.rigid), budget, clock=clock,
+                                    prior=learned, hint=hint and hint(s)))
+            learned = r.learned
+            results.append(r)
+            got[s] = r.verdict
+    return got, results
+
+
+def _merged(hint, starts) -> dict:
+    out: dict = {}
+    for s in starts:
+        out.update(hint(s) or {})
+    return out
+
+
 def decide(scope: Scope, budget: Budget, progress=None, clock=time.monotonic, classified=None) -> Decision:
-    """Every class of the scope jointly, then alone every start of a class not solved jointly; on the finer
-    grid every start alone (its verdicts are per start; a joint table there is costly and says no more).
+    """Every class of the scope on its grid and, with ``scope.finer``, scaled by two (``decide_rung``).
     ``progress(text)`` is told what is being decided, ``classified(done, total)`` how far the
     classification of the starts is."""
     results: list[Result] = []
@@ -114,31 +163,8 @@ def decide(scope: Scope, budget: Budget, progress=None, clock=time.monotonic, cl
     # scaling a start by two keeps its symmetries and its extremal robots, so its class: classify once
     by_class = classes_of(scope.starts, scope.ticks, classified)
     for factor in ((1, 2) if scope.finer else (1,)):
-        m = scope.ticks * factor
-        got: dict[tuple[int, ...], Solvability] = {}
-        learned: tuple = ()  # the runs learned so far on this grid: their facts hold for every problem on it
-        for cls, originals in by_class.items():
-            starts = [tuple(x * factor for x in s) for s in originals]
-            if factor == 1 or len(starts) == 1:
-                if progress:
-                    progress(f"{cls} on {m} ticks: {len(starts)} start(s) jointly")
-                joint = verified(synthesize(Problem(scope.n, m, tuple(starts), f"class {cls}", scope.scheduler,
-                                                    scope.delta, scope.rigid), budget, clock=clock, prior=learned))
-                learned = joint.learned
-                results.append(joint)
-                if joint.verdict == Solvability.SOLVABLE or len(starts) == 1:
-                    for s in starts:
-                        got[s] = joint.verdict
-                    continue
-            for s in starts:
-                if progress:
-                    progress(f"{cls} on {m} ticks: start {list(s)} alone")
-                r = verified(synthesize(Problem(scope.n, m, (s,), f"start {','.join(map(str, s))}",
-                                                scope.scheduler, scope.delta, scope.rigid), budget, clock=clock,
-                                            prior=learned))
-                learned = r.learned
-                results.append(r)
-                got[s] = r.verdict
+        got, rs = decide_rung(scope, factor, by_class, budget, progress, clock)
+        results.extend(rs)
         per_grid.append(got)
     verdicts = []
     cls_of = {s: cls for cls, ss in by_class.items() for s in ss}

@@ -222,7 +222,6 @@ def test_an_unknown_row_says_why(tmp_path):
 @pytest.mark.parametrize("argv, fragment", [
     (["check", "--n", "3", "--ladder", "0"], "must be at least 1, got 0"),
     (["check", "--n", "3", "--ladder", "two"], "'two' is not a whole number"),
-    (["check", "--n", "3", "--ladder", "2", "--solvability"], "--ladder refines the executions of one algorithm"),
     (["check", "--n", "3", "--ladder", "2", "--algorithm", "paper,repaired"], "--ladder takes one algorithm"),
     (["explore", "--ticks", "12", "0,1,5", "--ladder", "-1"], "must be at least 1, got -1"),
     (["explore", "--ticks", "6", "--segment", "0,1,5", "--ladder", "2"], "the segment has none to refine"),

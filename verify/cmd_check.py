@@ -17,7 +17,7 @@ from scheduler_explorer.domain.properties import PROPERTY_NAMES
 from verify.args import algorithm_names, positive_int, positive_seconds, property_list, robot_count
 from scheduler_explorer.sweeps.ladder import check_ladder
 from verify.check import (
-    LADDER_NO_SOLVABILITY, MAX_STARTS, Count, Z3Progress, default_segment_length, default_ticks, estimate_work, run_check,
+    MAX_STARTS, Count, Z3Progress, default_segment_length, default_ticks, estimate_work, run_check,
     split_jobs,
 )
 from verify.compare import run_compare
@@ -332,8 +332,6 @@ def run(args, out, err) -> int:
     expect = load_expect(args.expect) if args.expect else None
     settings = settings_from_args(args, "circle", ticks=ticks)
     check_ladder(args.ladder, settings)
-    if args.ladder > 1 and args.solvability:
-        raise InputError(LADDER_NO_SOLVABILITY)
     check_output_dir(args.out, "--out")
     if args.junit is not None:  # an empty name is refused, not ignored
         check_output_file(args.junit, "--junit")

@@ -14,13 +14,14 @@ from scheduler_explorer.domain.semantics import SCHEDULERS
 from scheduler_explorer.sweeps.sweep import starts_for
 from synthesis.cegar import Budget
 from synthesis.certificate import recheck
+from synthesis.ladder import decide_ladder
 from synthesis.plan import Scope, classes_of, decide
 from verify.args import option_defaults, positive_int, positive_seconds, refuse_given, robot_count
 from verify.check import MAX_STARTS, default_ticks, estimate_work
 from verify.counts import Count
 from verify.common import check_output_dir, load_json
 from verify.jsonout import dumps
-from verify.synthesis_files import text, write_decision
+from verify.synthesis_files import ladder_text, text, write_decision, write_ladder
 
 # How often the line of the classification of the starts is printed (the other lines: one per problem).
 CLASSIFIED_EVERY = 5.0
@@ -36,7 +37,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
                     "start is also decided scaled by two on twice the ticks.",
         epilog="exit codes: 0 when it ran (the verdicts say what was decided), 2 for bad input; with --recheck, 0 "
                "when the certificate re-derives UNSOLVABLE and 1 when it does not.  "
-               "example: verify synthesize --n 4 --classes I3 --out synth4/")
+               "example: verify synthesize --n 4 --classes I3 --out synth4/; verify synthesize --n 4 --ladder 3")
     p.add_argument("--n", type=robot_count, help="number of robots (at least 2)")
     p.add_argument("--ticks", type=positive_int, help="ticks of the circle (default 4n)")
     p.add_argument("--classes", metavar="C,C", help="only the starts of these classes (I1',I1'',I2,I3,I4,I5,I6)")
@@ -47,6 +48,9 @@ def add_parser(sub) -> argparse.ArgumentParser:
     p.add_argument("--timeout", type=positive_seconds, default=120.0, metavar="S",
                    help="time budget of each problem (a class jointly, or one start), in seconds (default 120)")
     p.add_argument("--no-finer", action="store_true", help="do not also decide every start on twice the ticks")
+    p.add_argument("--ladder", type=positive_int, metavar="K",
+                   help="decide every start scaled by k onto k*M ticks for k = 1..K (the ladder of grids), and sort "
+                        "each start by its verdicts along the chains of divisibility (docs/synthesis.md)")
     p.add_argument("--out", default="synthesis", help="directory for the tables and certificates (default ./synthesis)")
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
     p.add_argument("--recheck", metavar="CERT", help="re-derive UNSOLVABLE from a certificate file alone, and exit")
@@ -71,7 +75,9 @@ def refuse_if_too_big(w, n: int, m: int, args) -> None:
     over = w.over()
     if not over:
         return
-    grids = f"{m} and {2 * m} ticks" if not args.no_finer else f"{m} ticks"
+    ladder = getattr(args, "ladder", None)
+    grids = (f"{m} and {2 * m} ticks" if not args.no_finer else f"{m} ticks") if not ladder else \
+        f"{ladder} rungs up to {ladder * m} ticks"
     raise InputError(
         f"n = {n} at {m} ticks is too big to synthesize: {w.circle_starts.text()} starts to classify and to decide "
         f"by class and one by one (each problem up to {args.timeout:g} s, on {grids}), up to "
@@ -151,6 +157,8 @@ def run(args, out, err) -> int:
         raise InputError(f"--ticks {m} is fewer than the {n} robots")
     if m % n:
         raise InputError(f"n = {n} does not divide the tick count {m}")
+    if args.ladder is not None and args.no_finer:
+        raise InputError("--ladder K decides the rungs 1..K; --no-finer would be ignored")
     check_output_dir(args.out, "--out")
     given, want = _given(args, n, m), _wanted(args)
     work = estimate(n, m, None if given is None else len(given))
@@ -163,10 +171,13 @@ def run(args, out, err) -> int:
     if not starts:
         raise InputError("no start is in scope (--classes names no class that exists at this n and ticks)")
     scope = Scope(n, m, starts, args.scheduler, args.delta, args.rigid, not args.no_finer)
+    if args.ladder is not None:
+        d = decide_ladder(scope, args.ladder, Budget(seconds=args.timeout), progress=note,
+                          classified=note and note.classified)
+        doc = write_ladder(d, args.out)
+        print(dumps(doc) if args.json else ladder_text(doc), file=out)
+        return 0
     d = decide(scope, Budget(seconds=args.timeout), progress=note, classified=note and note.classified)
     doc = write_decision(d, args.out)
-    if args.json:
-        print(dumps(doc), file=out)
-    else:
-        print(text(doc), file=out)
+    print(dumps(doc) if args.json else text(doc), file=out)
     return 0
