@@ -63,6 +63,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from model.algorithms.registry import get_algorithm  # noqa: E402
 from model.errors import InputError  # noqa: E402
+from model.verdicts import Verdict  # noqa: E402
 from scheduler_explorer.loops.explorer import ExploreSettings  # noqa: E402
 from scheduler_explorer.sweeps.parallel import make_mapper  # noqa: E402
 from scheduler_explorer.domain.properties import PROPERTY_NAMES  # noqa: E402
@@ -107,7 +108,7 @@ def _child(conn, n, m, settings, jobs, starts, shared, joint=None):
                       joint=joint and joint[0], joint_root_budget=joint and joint[1])
     secs = time.perf_counter() - t
     sizes = {s.positions: s.states for s in r.starts}
-    unknown = {q: sum(1 for s in r.starts if s.verdict(q) == "unknown") for q in PROPERTY_NAMES}
+    unknown = {q: sum(1 for s in r.starts if s.verdict(q) is Verdict.UNKNOWN) for q in PROPERTY_NAMES}
     unknown["starts"] = sum(1 for s in r.starts if not s.complete)
     conn.send((len(r.starts), r.total_states, r.total_transitions, secs, _peak_mib(), sizes, unknown, r.joint))
     conn.close()

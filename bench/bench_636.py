@@ -1,6 +1,6 @@
 """Every start of 6 robots on 36 ticks, decided (a script, not a test; issue 18, item 2).
 
-    python bench/bench_636.py --spill /var/tmp               # README's 6 @ 36: every start decided
+    python bench/bench_636.py --spill /var/tmp               # 6 @ 36 (docs/results.md): every start decided
     python bench/bench_636.py --per-start 50000 --joint 20000000 --only 2000   # a short look
     python bench/bench_636.py --stage1 s1.pickle --spill /var/tmp --joint 200000000   # stage 1 kept for reruns
 
@@ -42,6 +42,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from model.algorithms.registry import get_algorithm  # noqa: E402
+from model.verdicts import Verdict  # noqa: E402
 from scheduler_explorer.loops.explorer import ExploreSettings  # noqa: E402
 from scheduler_explorer.sweeps.parallel import make_mapper  # noqa: E402
 from scheduler_explorer.domain.properties import PROPERTY_NAMES  # noqa: E402
@@ -130,9 +131,9 @@ def main(argv=None) -> int:
     print(f"wall {t2 - t0:.0f} s; peak resident: this process {_mib(resource.RUSAGE_SELF):,.0f} MiB, "
           f"largest worker {_mib(resource.RUSAGE_CHILDREN):,.0f} MiB")
     for q in PROPERTY_NAMES:
-        c = Counter(str(s.verdict(q)) for s in r.starts)
-        print(f"  {q}: " + ", ".join(f"{v} {c[v]:,}" for v in ("holds", "violated", "unknown") if c[v]))
-    left = [s.positions for s in r.starts if any(str(v) == "unknown" for _, v in s.verdicts)]
+        c = Counter(s.verdict(q) for s in r.starts)
+        print(f"  {q}: " + ", ".join(f"{v.word} {c[v]:,}" for v in Verdict if c[v]))
+    left = [s.positions for s in r.starts if any(v is Verdict.UNKNOWN for _, v in s.verdicts)]
     print(f"starts with a verdict unknown: {len(left):,}" + (f" (first: {left[:5]})" if left else ""))
     return 0
 

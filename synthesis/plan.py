@@ -32,7 +32,7 @@ from model.algorithms.registry import Algorithm
 from model.algorithms.table import table_from_json
 from model.classes import classify
 from model.geometry import Ring
-from model.verdicts import Solvability
+from model.verdicts import Solvability, Verdict
 from scheduler_explorer.loops.explorer import ExploreSettings, explore_start
 from synthesis.cegar import GOALS, Budget, Problem, Result, synthesize
 from synthesis.certificate import certificate, recheck
@@ -94,7 +94,7 @@ def verified(result: Result) -> Result:
         settings = ExploreSettings(Algorithm("table:synthesised", (), table), "circle", p.scheduler, p.rigid, p.delta)
         for s in p.starts:
             e = explore_start(p.ticks, s, settings)
-            bad = [g for g in GOALS if e.verdict(g) != "holds"]
+            bad = [g for g in GOALS if e.verdict(g) is not Verdict.HOLDS]
             if bad:
                 return _unknown(result, f"the found table fails its re-verification from {list(s)}: {', '.join(bad)}")
     elif result.verdict == Solvability.UNSOLVABLE:

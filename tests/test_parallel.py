@@ -46,7 +46,7 @@ def fast_5_20():
 
 def test_fast_sweeps_are_the_pinned_ones(fast_4_16, fast_5_20):
     # Where from: the generic loop, naive mode (no cache, all 2m isometries) and the compact loops agree
-    # on them (the tests below); 5 @ 20 is verify check --n 5's circle and the README's benchmark row.
+    # on them (the tests below); 5 @ 20 is verify check --n 5's circle and bench/bench.py's first row.
     assert (len(fast_4_16.starts), fast_4_16.total_states, fast_4_16.total_transitions) == (72, 2026, 5636)
     assert (len(fast_5_20.starts), fast_5_20.total_states, fast_5_20.total_transitions) == (406, 32009, 113388)
     assert any(s.traces for s in fast_4_16.starts)

@@ -13,7 +13,6 @@ from concurrent.futures import ProcessPoolExecutor, wait
 from dataclasses import dataclass, field, replace
 
 from model.classes import SUBCLASSES, classify
-from model.errors import InputError
 from model.geometry import Segment, all_rings
 from model.scope import Scope, off_grid_line, scope_of, static_text, verdict_text
 from model.verdicts import Solvability, Verdict
@@ -476,8 +475,7 @@ def _explored(res: CheckResult, spec) -> tuple[ClaimResult, list]:
     asked = [p for p in spec.properties if p in res.properties]
     bad, unknown, off_grid, traces = [], 0, 0, []
     for s in starts:
-        # A sweep's per-property verdicts are the explorer's words, which are the Verdict values.
-        vs = [Verdict(s.verdict(p)) for p in asked]
+        vs = [s.verdict(p) for p in asked]
         if Verdict.REFUTED in vs:
             bad.append(list(s.positions))
             for prop, tr in s.traces:
