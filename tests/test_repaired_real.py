@@ -65,14 +65,33 @@ def test_the_lookahead_samples_every_breakpoint_and_every_open_piece():
 
 
 def test_the_snapshot_is_decided_by_the_checked_rule():
-    # robot 1 of 0,5,14,20 @ 32 stopped halfway to 6: the ranking alone reads 0,5.5,14,20 as robot 0's
-    # partial move out of a mirror pair and sends it to another polygon, a move the checked rule
-    # rejects; the checked rule goes on with robot 1's move, so that move is consistent
+    # robot 1 of 0,5,14,20 @ 32 stopped halfway to 6: the checked rule, under the hypothesis of that
+    # move, goes on with it, so the move is consistent
     snap = _turns(32, (0, Fraction(11, 2), 14, 20))
-    assert R.plan(snap, False).theta == Fraction(23, 128)
     hyp = frozenset({(Fraction(6, 32), 1, Fraction(6, 32))})
     assert [(mv.robot, mv.target) for mv in R.plan(snap, True, hyp).moves] == [(1, Fraction(6, 32))]
     assert R.plan(_turns(32, (0, 5, 14, 20))).moves != ()
+
+
+@pytest.mark.parametrize("xs, catch_up", [
+    # robot 2 of 0,2,14,16 @ 32 arrived at 12 with robot 1 held at 3: 0,3,12,16 is also robot 3's
+    # move out of 0,3,12,15, where the pair 0, 15 ranks first by its key but fails rule 5 and the
+    # pair 3, 12 moves; read as that pair's move, robot 0 left for 27.5 and the start deadlocked
+    ((0, 3, 12, 16), (1, Fraction(4, 32))),
+    # robot 1 of 0,5,14,20 @ 32 halfway to 6: read as robot 3's move out of 0,5.5,14,19.5 it sent
+    # robot 0 to another polygon (23/128); in that configuration robots 1 and 2 are the ones that move
+    ((0, Fraction(11, 2), 14, 20), (1, Fraction(6, 32))),
+])
+def test_a_catch_up_reads_only_a_pair_that_moves(xs, catch_up):
+    pos = _turns(32, xs)
+    assert {(b, q) for _, q, b, _ in R._lagging(pos, d_star(pos))} == {(catch_up[0], catch_up[1])}
+    assert [(mv.robot, mv.target) for mv in R.plan(pos, False).moves] == [catch_up]
+
+
+def test_the_i3_start_that_deadlocked_on_32_ticks_is_solved():
+    # 0,1,7,8 @ 16 on the second rung; verify synthesize calls it SOLVABLE on 32 ticks
+    s = run_sweep(4, 32, ExploreSettings(ALG), starts=[(0, 2, 14, 16)], with_traces=False).starts[0]
+    assert s.off_grid is None and solved(s)
 
 
 def test_a_move_under_the_hypothesis_is_accepted_without_looking_again():
@@ -125,3 +144,15 @@ def test_every_start_of_n3_is_solved_on_every_rung(k):
     starts = [tuple(k * x for x in r.positions) for r in all_rings(3, 12)]
     sweep = run_sweep(3, 12 * k, ExploreSettings(ALG), starts=starts, with_traces=False)
     assert len(sweep.starts) == 12 and all(solved(s) for s in sweep.starts)
+
+
+@pytest.mark.slow
+def test_the_ladder_of_4_at_16_misses_only_the_i6_starts_on_32_ticks():
+    # docs/repaired-algorithm.md, "Measured": on 32 ticks every start but the three I6 ones (UNSOLVABLE
+    # there by verify synthesize) is solved, and those deadlock without any other violation
+    starts = [tuple(2 * x for x in r.positions) for r in all_rings(4, 16)]
+    sweep = run_sweep(4, 32, ExploreSettings(ALG), starts=starts, with_traces=False)
+    missed = {s.positions: s for s in sweep.starts if not solved(s)}
+    assert set(missed) == {(0, 2, 16, 18), (0, 4, 16, 20), (0, 6, 16, 22)}
+    for s in missed.values():
+        assert s.off_grid is None and {p for p, v in s.verdicts if v != "holds"} == {"terminates"}
