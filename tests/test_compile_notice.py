@@ -16,7 +16,7 @@ import pytest
 
 pytest.importorskip("numba")
 
-from scheduler_explorer.loops import kernel  # noqa: E402
+from scheduler_explorer.loops import kernel_hash  # noqa: E402  (it defines k_mix, which the edit test compiles)
 from scheduler_explorer.sweeps.warm_up import COMPILE_NOTICE  # noqa: E402
 
 
@@ -155,7 +155,7 @@ def test_an_edit_of_the_kernel_makes_numba_compile_again(tmp_path):
     """numba's cache index keeps the source file's time stamp and size: a cache older than an edit is not
     used (the stale entry is replaced), so the warm-up's announcement covers recompiles too."""
     copy = tmp_path / "kernel_copy.py"
-    shutil.copyfile(kernel.__file__, copy)
+    shutil.copyfile(kernel_hash.__file__, copy)
     env = _env(tmp_path / "numba")
 
     def compiles():

@@ -67,7 +67,8 @@ def test_naive_mode_is_identical(key):
 def test_known_counterexamples_of_the_paper_algorithm():
     e = explore_start(16, (0, 1, 3, 5), ExploreSettings(PAPER))
     assert e.verdicts() == {"collision_free": "holds", "min_sum": "violated", "target_invariance": "violated",
-                            "terminates": "violated", "reaches_optimum": "holds"}
+                            "terminates": "violated", "reaches_optimum": "holds",
+                            "shortest_paths": "holds"}
     tr = e.trace("terminates")
     # r0 leaves for 13, is stopped after one tick, and {1, 3, 5, 15} is in I3: everyone stops.
     assert [s["action"] for s in tr["steps"]] == ["look", "move", "stop"]
@@ -171,17 +172,20 @@ def test_sweep_n4_m16_pinned():
     r = run_sweep(4, 16, ExploreSettings(PAPER), with_traces=False)
     assert len(r.starts) == 72
     assert (r.total_states, r.total_transitions) == (2026, 5636)
-    assert r.counts() == {"collision_free": 0, "min_sum": 4, "target_invariance": 4, "terminates": 37, "reaches_optimum": 0}
+    assert r.counts() == {"collision_free": 0, "min_sum": 4, "target_invariance": 4, "terminates": 37, "reaches_optimum": 0,
+                          "shortest_paths": 0}
     by = r.counts_by_class()
     assert by["I3"]["terminates"] == 21 == by["I3"]["starts"]
-    assert by["I1"] == {"starts": 44, "collision_free": 0, "min_sum": 4, "target_invariance": 4, "terminates": 13, "reaches_optimum": 0}
+    assert by["I1"] == {"starts": 44, "collision_free": 0, "min_sum": 4, "target_invariance": 4, "terminates": 13, "reaches_optimum": 0,
+                       "shortest_paths": 0}
 
 
 def test_sweep_n5_m20_pinned():
     r = run_sweep(5, 20, ExploreSettings(PAPER), with_traces=False)
     assert len(r.starts) == 406
     assert (r.total_states, r.total_transitions) == (32009, 113388)
-    assert r.counts() == {"collision_free": 0, "min_sum": 0, "target_invariance": 0, "terminates": 0, "reaches_optimum": 0}
+    assert r.counts() == {"collision_free": 0, "min_sum": 0, "target_invariance": 0, "terminates": 0, "reaches_optimum": 0,
+                          "shortest_paths": 0}
 
 
 @pytest.mark.slow
@@ -190,7 +194,8 @@ def test_largest_start_of_6_at_24_is_decided_within_the_default_bound():
     e = explore_start(24, (0, 1, 2, 4, 5, 7), ExploreSettings(PAPER))
     assert e.complete and (e.n_states, e.n_transitions) == (3357973, 21031792)
     assert e.verdicts() == {"collision_free": "holds", "min_sum": "violated", "target_invariance": "violated",
-                            "terminates": "violated", "reaches_optimum": "holds"}
+                            "terminates": "violated", "reaches_optimum": "holds",
+                            "shortest_paths": "holds"}
 
 
 def test_explore_cli(tmp_path):

@@ -12,6 +12,7 @@ from model.errors import InputError
 from model.geometry import Ring
 from model.verdicts import Verdict
 from scheduler_explorer.loops import kernel as K
+from scheduler_explorer.loops import kernel_structs as KS
 from scheduler_explorer.loops.explorer import ExploreSettings, explore_start
 from scheduler_explorer.joint_graphs.joint import JOINT_PROPERTIES, explore_joint, stops_anytime
 from scheduler_explorer.joint_graphs.joint_compact import explore_joint_compact
@@ -24,8 +25,8 @@ from scheduler_explorer.sweeps.sweep import decide_jointly, run_sweep, starts_fo
 pytestmark = pytest.mark.skipif(not numba_available(), reason="joint graphs need the compiled kernel (numba)")
 
 
-# both stores of a joint graph: every check below runs on each (the compact one must build the same graph)
-EXPLORERS = pytest.mark.parametrize("explore", [explore_joint, explore_joint_compact], ids=["graph", "compact"])
+# the joint graph (one store: a second one, which built the same graph, was removed, issue 27)
+EXPLORERS = pytest.mark.parametrize("explore", [explore_joint], ids=["joint"])
 
 
 def _anytime(m, starts, settings, **kw):
@@ -34,8 +35,7 @@ def _anytime(m, starts, settings, **kw):
 
 
 # where only the positions matter (polygons, collisions, min_sum, deadlocks) the δ = 0 graph must agree too
-SAFETY_EXPLORERS = pytest.mark.parametrize("explore", [explore_joint, explore_joint_compact, _anytime],
-                                           ids=["graph", "compact", "anytime"])
+SAFETY_EXPLORERS = pytest.mark.parametrize("explore", [explore_joint, _anytime], ids=["joint", "anytime"])
 
 
 def _compare(alg, n, m, explore=explore_joint, **options):
@@ -77,6 +77,9 @@ def test_joint_verdicts_are_the_plain_ones(case, explore):
     assert joint.states < plain.total_states or plain.total_states < 100
     if case[0] in ("bug-no-free-path", "bug-longer-arc") and case[1] > 3:  # not all HOLDS: these bugs collide
         assert _refuted(plain, "collision_free") > 0
+    if case[0] == "bug-longer-arc":  # and this one heads the long way round: the registry's newest property
+        assert _refuted(plain, "shortest_paths") > 0
+        assert sum(dict(v)["shortest_paths"] == Verdict.REFUTED for v in joint.verdicts.values()) == _refuted(plain, "shortest_paths")
 
 
 def _plain_polygons(m, start, settings):
@@ -168,7 +171,7 @@ def test_full_canonical_form_is_one_per_class(data):
 
     def canon(state):
         row = np.array(sorted(bits.code(r) for r in state), np.int64)
-        tr = K.k_canon_full(row, n, m, bits.F, *(np.empty(k * n, np.int64) for k in (1, 4, 1, 1, 1)))
+        tr = K.k_canon_full(row, KS.grid_of(bits, n), *(np.empty(k * n, np.int64) for k in (1, 4, 1, 1, 1)))
         return tuple(int(c) for c in row), int(tr)
 
     def moved(state, a, b):
@@ -182,8 +185,8 @@ def test_full_canonical_form_is_one_per_class(data):
 
 
 @pytest.mark.parametrize("alg,shared,store,anytime", [
-    ("bug-no-free-path", False, "graph", False), ("paper", True, "graph", False), ("bug-no-free-path", False, "compact", False),
-    ("paper", True, "compact", False), ("bug-no-free-path", False, "compact", True), ("paper", True, "compact", True)])
+    ("bug-no-free-path", False, "graph", False), ("paper", True, "graph", False),
+    ("bug-no-free-path", False, "compact", True), ("paper", True, "compact", True)])
 def test_sweep_decides_the_starts_cut_by_the_bound_jointly(alg, shared, store, anytime):
     # 5 @ 20 with a bound of 40 states per start: starts stop at it, and the joint graph of those
     # gives them the verdicts of the unbounded sweep; the other verdicts and starts are untouched
@@ -236,19 +239,18 @@ def test_root_budget_drops_the_roots_that_outgrow_it():
             assert v == Verdict.UNKNOWN or v == w, (p, prop)
 
 
-@pytest.mark.parametrize("alg,n,m,bound,budget", [("paper", 4, 24, None, None), ("bug-no-free-path", 5, 20, None, None),
-                                                  ("paper", 5, 20, 3000, None), ("paper", 5, 30, 60_000, 2000)])
-def test_compact_store_builds_the_same_graph(alg, n, m, bound, budget):
-    # the same states and edges in the same order: the same counts, polygons and verdicts, also where
-    # the bound cuts the graph and where roots that outgrow their budget are dropped again
+@pytest.mark.parametrize("alg,n,m,bound,budget,want", [
+    ("paper", 4, 24, None, None, (17030, 80695, True)), ("bug-no-free-path", 5, 20, None, None, (1184, 2735, True)),
+    ("paper", 5, 20, 3000, None, (3000, 11767, False)), ("paper", 5, 30, 60_000, 2000, (9493, 51177, False))])
+def test_the_store_builds_the_graph_it_built_before(alg, n, m, bound, budget, want):
+    # the sizes of the compact store before its expansion became the kernel's (issue 27): the same graph, also
+    # where the bound cuts it and where roots that outgrow their budget are dropped again; ``graph`` and
+    # ``compact`` name this one store now
+    assert explore_joint_compact is explore_joint
     settings = ExploreSettings(get_algorithm(alg), **({} if bound is None else {"max_states": bound}))
-    starts = starts_for("circle", n, m)
-    a = explore_joint(m, starts, settings, root_budget=budget)
     stats = {}
-    b = explore_joint_compact(m, starts, settings, root_budget=budget, stats=stats)
-    assert (a.states, a.complete, a.verdicts, a.polygons) == (b.states, b.complete, b.verdicts, b.polygons)
-    if a.complete:
-        assert a.transitions == b.transitions
+    b = explore_joint(m, starts_for("circle", n, m), settings, root_budget=budget, stats=stats)
+    assert (b.states, b.transitions, b.complete) == want
     assert stats["bytes"] < 100 * b.states + 8 * 4096
 
 

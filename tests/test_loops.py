@@ -93,6 +93,38 @@ def test_random_tables_give_the_semantics_successors_in_the_codec(seed, delta, r
     assert [(kinds[k], i, nxt) for k, i, nxt in got] == want
 
 
+@pytest.mark.parametrize("alg, m, start", [("bug-longer-arc", 16, (0, 1, 3, 5)), ("bug-longer-arc", 20, (0, 1, 2, 4, 13)),
+                                           ("bug-longer-arc", 12, (0, 2, 4))])
+def test_the_newest_property_is_checked_by_every_loop(alg, m, start):
+    """shortest_paths, added to the registry and the judge alone (tests/test_judge.py): every loop records the
+    same first violation and count, and its trace replays."""
+    from scheduler_explorer.codecs.trace import replay
+
+    s = ExploreSettings(get_algorithm(alg))
+    got = {loop: explore_start(m, start, s, loop=loop) for loop in LOOPS}
+    want = _snapshot(got["generic"])
+    assert got["generic"].verdict("shortest_paths") == "violated"
+    for loop, e in got.items():
+        assert _snapshot(e) == want, loop
+        v = e.violations["shortest_paths"]
+        assert v.detail["distance_after"] >= v.detail["distance_before"]
+    replay(got["generic"].trace("shortest_paths"))
+
+
+def test_the_loops_judge_every_property_on_other_schedulers_and_reductions():
+    """The generic loop's events (``judge.transition_events``) for rounds and unreduced states: one judge there too."""
+    for scheduler, reduction in (("ssync", "fast"), ("fsync", "fast"), ("async", "none"), ("async", "naive")):
+        s = ExploreSettings(get_algorithm("bug-longer-arc"), scheduler=scheduler, reduction=reduction, max_states=20000)
+        e = explore_start(16, (0, 1, 3, 5), s)
+        assert set(e.verdicts()) == set(PROPERTY_NAMES)
+        for p in e.violations:
+            t = e.trace(p)
+            if t is not None:
+                from scheduler_explorer.codecs.trace import replay
+
+                replay(t)
+
+
 def test_the_paper_as_a_table_is_the_paper():
     """The paper's algorithm tabulated over every view explores exactly as the paper's algorithm."""
     paper = get_algorithm("paper")
@@ -131,7 +163,7 @@ def test_a_table_file_runs_from_the_command_line(tmp_path):
     def verdicts(text):  # the property lines without the trace paths, which differ
         return [ln.split("  [")[0] for ln in text.splitlines() if ln.split()[:1] and ln.split()[0] in PROPERTY_NAMES]
 
-    assert len(verdicts(out.getvalue())) == 5 and verdicts(out.getvalue()) == verdicts(ref_out.getvalue())
+    assert len(verdicts(out.getvalue())) == len(PROPERTY_NAMES) and verdicts(out.getvalue()) == verdicts(ref_out.getvalue())
     # the same runs, but what they cover differs: a table belongs to its grid
     assert "this grid only" in out.getvalue() and "this grid only" not in ref_out.getvalue()
 

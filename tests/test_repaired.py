@@ -17,6 +17,7 @@ from model.algorithms.frame import circle_to_world, circle_view
 from model.algorithms.registry import get_algorithm
 from model.classes import classify
 from model.costs import d_star, is_invariant, matching_cost
+from scheduler_explorer.domain.properties import PROPERTY_NAMES
 from model.errors import InputError
 from model.geometry import Ring, all_rings
 from model.symmetry import symmetry_group
@@ -27,8 +28,7 @@ from verify.compare import invariant_on_ticks, solved, solved_starts
 
 REPAIRED = get_algorithm("repaired")
 PAPER = get_algorithm("paper")
-HOLDS = {"collision_free": "holds", "min_sum": "holds", "target_invariance": "holds", "terminates": "holds",
-         "reaches_optimum": "holds"}
+HOLDS = dict.fromkeys(PROPERTY_NAMES, "holds")  # every property the explorer checks
 
 
 def verdicts(alg, ticks, positions):

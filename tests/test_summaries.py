@@ -6,7 +6,8 @@ import pytest
 from model.algorithms.registry import get_algorithm
 from model.costs import d_star
 from model.geometry import Ring
-from scheduler_explorer.loops import kernel as K
+from scheduler_explorer.domain import judge as J
+from scheduler_explorer.loops import kernel_structs as K
 from scheduler_explorer.loops import summaries as SM
 from scheduler_explorer.loops.explorer import ExploreSettings, explore_with
 from scheduler_explorer.domain.oracle import CachedOracle, DomainSpec
@@ -85,6 +86,18 @@ def test_violations_through_summaries_are_covered():
     assert via == {"collision_free", "min_sum", "target_invariance", "terminates"}
 
 
+def test_a_summary_carries_every_property_the_run_alone_decides():
+    # the flags are the judge's bits: a property added to the registry (shortest_paths: bug-longer-arc's
+    # robots head the long way round) reaches the later starts through the summaries with no edit here
+    acc = [0] * K.N_ACC
+    acc[K.A_FLEAF], acc[K.A_LEAVES] = J.RUN_BITS, 1
+    rec = Recorder(PROPERTY_NAMES)
+    assert SM.apply_leaves(acc, (0, 1, 2, 3), 16, 6, None, rec, True)
+    assert set(rec.first) == set(J.names(J.RUN_BITS)) >= {"collision_free", "min_sum", "terminates", "shortest_paths"}
+    # and the shared sweeps above give the plain verdicts of every property, bug-longer-arc's shortest_paths too
+    assert "bug-longer-arc" in {c[0] for c in CASES}
+
+
 def test_a_summarised_polygon_is_checked_against_the_start():
     start, m = (0, 1, 3, 6), 16  # D* = 8; the polygon through 2 costs 10, the others 8
     acc = [0] * 5
@@ -102,7 +115,7 @@ def test_a_summarised_polygon_is_checked_against_the_start():
 
 def test_an_incomplete_summary_leaves_the_verdicts_unknown():
     acc = [0] * 5
-    acc[K.A_FLEAF], acc[K.A_LEAVES] = SM._F_INCOMPLETE | SM._F_MIN, 1
+    acc[K.A_FLEAF], acc[K.A_LEAVES] = SM.F_INCOMPLETE | J.MIN_SUM, 1
     rec = Recorder(PROPERTY_NAMES)
     assert not SM.apply_leaves(acc, (0, 1, 2, 3), 16, 6, None, rec, True)
     assert set(rec.first) == {"min_sum"}

@@ -123,7 +123,7 @@ def test_explore_text_json_and_html_use_the_ledger_words(tmp_path):
     d = json.loads(out)
     assert {p: v["verdict"] for p, v in d["properties"].items()} == {
         "collision_free": "HOLDS", "min_sum": "HOLDS", "target_invariance": "HOLDS", "terminates": "REFUTED",
-        "reaches_optimum": "HOLDS"}
+        "reaches_optimum": "HOLDS", "shortest_paths": "HOLDS"}
     page = Path(d["report"]).read_text()
     assert ">REFUTED<" in page and ">HOLDS<" in page
 

@@ -11,6 +11,7 @@ import pytest
 from model.algorithms.frame import Decision
 from model.algorithms.registry import Algorithm, get_algorithm
 from model.algorithms.table import DecisionTable, regular_polygon
+from scheduler_explorer.domain.properties import PROPERTY_NAMES
 from scheduler_explorer.loops.explorer import ExploreSettings, explore_start
 from scheduler_explorer.domain.semantics import positions_of
 from scheduler_explorer.sweeps.sweep import starts_for
@@ -58,7 +59,7 @@ def _final(t):
 
 
 def test_every_kind_of_violation_is_covered(traces):
-    assert set(traces) == {"collision_free", "min_sum", "target_invariance", "terminates", "reaches_optimum"}
+    assert set(traces) == set(PROPERTY_NAMES)
     assert any(t["loop_start"] is not None for t in traces["terminates"])  # a fair cycle
     assert any(t["loop_start"] is None for t in traces["terminates"])  # a deadlock
 
@@ -83,6 +84,10 @@ def test_the_numbers_are_the_last_states(traces):
     for t in traces["reaches_optimum"]:
         v = t["violation"]
         assert v["polygon"] == sorted(r["pos"] for r in _final(t)) and v["d_star"] == t["d_star"][0]
+    for t in traces["shortest_paths"]:  # bug-longer-arc: a robot heads the long way round
+        v, last = t["violation"], t["steps"][-1]
+        assert last["action"] == "move" and v["robot"] == last["robot"] and v["to"] == last["to"]
+        assert v["target"] == t["states"][-2][v["robot"]]["target"] and v["distance_after"] >= v["distance_before"]
     for t in traces["target_invariance"]:
         v = t["violation"]
         if t["polygon"] is not None:
@@ -102,7 +107,7 @@ def test_some_trace_differs_from_its_reduced_record():
 
 @pytest.mark.parametrize("prop, key", [("terminates", "positions"), ("collision_free", "robots"),
                                        ("min_sum", "d_star_after"), ("target_invariance", "target"),
-                                       ("reaches_optimum", "cost")])
+                                       ("reaches_optimum", "cost"), ("shortest_paths", "distance_after")])
 def test_replay_refuses_a_wrong_number(traces, prop, key):
     t = next(t for t in traces[prop] if key in t["violation"])
     replay(t)

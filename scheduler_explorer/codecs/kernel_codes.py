@@ -32,8 +32,7 @@ class BitCodes:
         tb = max(1, npos.bit_length())
         self.SX = self.ST + tb
         self.TM = (1 << tb) - 1
-        self.CB = self.SX + max(1, (npos - 1).bit_length())  # bits of a code
-        self.F = np.array([self.SX, self.ST, self.SD, self.TM, self.CB], np.int64)
+        self.CB = self.SX + max(1, (npos - 1).bit_length())  # bits of a code (the kernel's ``Grid`` holds the fields)
 
     def code(self, r) -> int:
         x, tg, d, mv = r

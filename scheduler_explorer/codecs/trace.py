@@ -23,12 +23,14 @@ from model.algorithms.table import table_from_json
 from model.costs import matching_cost
 from model.classes import class_of
 from model.errors import InputError
+from scheduler_explorer.domain import judge as J
 from scheduler_explorer.domain import violations as V
 from scheduler_explorer.domain.goals import is_goal
 from scheduler_explorer.analysis.lifting import follow, lift_cycle, may_look, null_lookers, run_steps
 from scheduler_explorer.domain.oracle import DomainSpec, NaiveOracle
+from scheduler_explorer.domain.properties import PROPERTY_NAMES
 from scheduler_explorer.domain.semantics import (  # apply_step: re-exported, the trace format's step rule
-    Semantics, Step, all_idle, apply_step, initial_state, positions_of, successors,
+    Semantics, Step, Transition, all_idle, apply_step, initial_state, positions_of, successors,
 )
 
 FORMAT = "minsum-verify/trace@1"
@@ -69,12 +71,13 @@ def build_trace(expl, v) -> dict:
         for tr in seen.values():
             c = run_steps(sem, c, tr, steps, states)
     elif v.dst is not None:
-        pred = {
-            "collision_free": lambda tr: tr.collision is not None,
-            "target_invariance": lambda tr: any(tg not in set(v.detail["polygon"]) for (_, tg, _) in tr.commits),
-            "min_sum": lambda tr: tr.moved_ticks > 0 and (
-                expl.oracle.d_star(positions_of(c)) - expl.oracle.d_star(positions_of(tr.next)) != tr.moved_ticks),
-        }[v.prop]
+        # the first concrete step into the recorded class that violates the property, as the judge decides it
+        allowed = expl.start_polygons[0] if len(expl.start_polygons) == 1 else None
+        chk = J.checks(allowed, sem.ticks, sem.circle)
+
+        def pred(tr, c=c):
+            return v.prop in _violated(sem, expl.oracle, c, tr, chk)
+
         tr = follow(sem, expl.oracle, expl.canonicalizer, c, v.dst, pred)
         c = run_steps(sem, c, tr, steps, states)
     elif v.cycle is not None:
@@ -109,6 +112,46 @@ def trace_dict(sem, alg, prop, start, steps, states, loop_start, polygon, d_star
         "d_star": d_star,
         "violation": detail,
     } | ({"table": alg.table.to_json()} if alg.table is not None else {})
+
+
+def _violated(sem, oracle, state, tr, chk) -> set:
+    """The properties the judge says the transition ``tr`` from ``state`` violates (D* as the loops take it)."""
+    moved = tr.moved_ticks and tr.collision is None
+    before = oracle.d_star(positions_of(state)) if moved else J.NO_D
+    after = oracle.d_star(positions_of(tr.next)) if moved else J.NO_D
+    events = J.transition_events(state, tr, before, after, sem.scheduler != "async")
+    return {p for bits, _ in J.judge_events(events, chk) for p in J.names(bits)}
+
+
+def _last_edge(sem, states, steps):
+    """The trace's last edge as a transition (its last step, or its last round) and the state it leaves."""
+    sync = sem.scheduler != "async"
+    j = _last_round(steps) if sync else len(steps) - 1
+    before, final = states[j], states[-1]
+    edge = steps[j:]
+    if sync:
+        moves = {i: [st.to for st in edge if st.action == "move" and st.robot == i] for i in range(len(final))}
+        collision = _close_round(sem, before, moves)
+    else:
+        y = final[edge[-1].robot][0]
+        hit = next((k for k, r in enumerate(final) if k != edge[-1].robot and r[0] == y), None)
+        collision = None if hit is None or edge[-1].action != "move" else (edge[-1].robot, hit)
+    commits = tuple((st.robot, st.target, None) for st in edge if st.action == "look" and st.target is not None)
+    actors = tuple(dict.fromkeys(st.robot for st in edge))
+    return before, Transition(tuple(edge), final, sum(1 for st in edge if st.action == "move"), commits, collision, actors)
+
+
+def _judged_violation(prop, sem, oracle, start, states, steps, polygon) -> dict:
+    """The detail of a violation of an edge property the judge decides (``judge.EDGE_MESSAGES``), from the run."""
+    before, tr = _last_edge(sem, states, steps)
+    moved = tr.moved_ticks and tr.collision is None
+    events = J.transition_events(before, tr, oracle.d_star(positions_of(before)) if moved else J.NO_D,
+                                 oracle.d_star(positions_of(tr.next)) if moved else J.NO_D, sem.scheduler != "async")
+    ctx = J.Context(sem.spec, oracle, start, oracle.d_star(start), polygon, lambda k: before)
+    for bits, ev in J.judge_events(events, J.checks(polygon, sem.ticks, sem.circle)):
+        if J.BIT[prop] & bits:
+            return J.edge_violation(prop, 0, None, ev, ctx).detail
+    return {}
 
 
 def _last_round(steps) -> int:
@@ -162,6 +205,8 @@ def real_violation(prop, sem, oracle, start, states, steps, polygon, loop_start,
     if prop == "reaches_optimum":
         pos = positions_of(final)
         return V.off_optimum(0, pos, matching_cost(start, pos, sem.ticks), oracle.d_star(start)).detail
+    if prop in J.EDGE_MESSAGES:
+        return _judged_violation(prop, sem, oracle, start, states, steps, polygon)
     raise InputError(f"unknown property {prop!r}")
 
 
@@ -200,7 +245,9 @@ def _steps_of(trace) -> list[Step]:
 @functools.cache
 def trace_schema() -> dict:
     """The trace format as a JSON Schema (``trace_schema.json``, shipped in the package)."""
-    return json.loads(resources.files("scheduler_explorer.codecs").joinpath("trace_schema.json").read_text(encoding="utf-8"))
+    schema = json.loads(resources.files("scheduler_explorer.codecs").joinpath("trace_schema.json").read_text(encoding="utf-8"))
+    schema["properties"]["property"]["enum"] = list(PROPERTY_NAMES)  # the registry's, as the file says
+    return schema
 
 
 def validate_trace_shape(trace) -> None:
@@ -467,6 +514,11 @@ def _confirm(trace, sem, oracle, start, records, polygon, commits, round_collisi
         d0 = oracle.d_star(start)
         if matching_cost(start, positions_of(final), sem.ticks) == d0:
             raise ReplayError("the final polygon is optimal for the start")
+    elif prop in J.EDGE_MESSAGES:  # any other property of an edge: as the judge decides it
+        states = [r["state"] for r in records]
+        before, tr = _last_edge(sem, states, steps)
+        if not steps or prop not in _violated(sem, oracle, before, tr, J.checks(polygon, sem.ticks, sem.circle)):
+            raise ReplayError(f"the trace's last step does not violate {prop}")
     else:
         raise InputError(f"unknown property {prop!r}")
 

@@ -12,8 +12,7 @@ from __future__ import annotations
 
 from array import array
 
-from model.classes import class_of
-from model.costs import matching_cost
+from scheduler_explorer.domain import judge as J
 from scheduler_explorer.domain import violations as V
 from scheduler_explorer.analysis.fairness import find_fair_cycle
 from scheduler_explorer.domain.goals import goal_masks
@@ -34,6 +33,7 @@ def explore_compact(start, settings, sem, oracle, polys, group, canon, d_start, 
     n = len(start)
     codec = AsyncCodec.get(sem, n)
     BIT, IS_IDLE = codec.BIT, codec.IS_IDLE
+    X, TG, DR, SH, FIELD = codec.X, codec.TG, codec.DR, codec.SH, codec.FIELD
     pack_codes, codes_of = codec.pack_codes, codec.codes
     tables = [codec.transform_table(g.sign, g.shift) for g in canon.group]
     expand = codec.expand
@@ -42,6 +42,7 @@ def explore_compact(start, settings, sem, oracle, polys, group, canon, d_start, 
     goals = goal_masks(spec, n)
     max_states = settings.max_states if limit is None else min(limit, settings.max_states)
     unpack = codec.unpack
+    judge_edge, NO_D = J.judge_edge, J.NO_D
 
     s0 = codec.pack(canon.canon(initial_state(start)))
     index = {s0: 0}
@@ -51,12 +52,12 @@ def explore_compact(start, settings, sem, oracle, polys, group, canon, d_start, 
     push_edge = edges.extend
     loops: dict[int, int] = {}
     rec = V.Recorder(PROPERTY_NAMES)
-    violations, counts = rec.first, rec.counts  # the hot loop below updates them in place
+    ctx = J.Context(spec, oracle, start, d_start, allowed, lambda k: unpack(states[k]))
+    chk = J.checks(allowed, m, circle)
+    silent = J.silent_kinds(chk)
     goal = dead = coll = 0
     terminal: set[int] = set()
-
-    if len(polys) > 1:
-        rec.flag(V.start_polygons(polys))
+    J.record_start(rec, polys)
 
     complete = True
     idx = 0
@@ -71,11 +72,9 @@ def explore_compact(start, settings, sem, oracle, polys, group, canon, d_start, 
         if n_idle == n:
             if mask in goals:
                 goal += 1
-                if circle:
-                    pos = tuple(r[0] for r in unpack(s))
-                    cost = matching_cost(start, pos, m)
-                    if cost != d_start:
-                        rec.add("reaches_optimum", 1, lambda: V.off_optimum(idx, pos, cost, d_start))
+                pos = tuple(X[c] for c in codes)
+                J.record_state(rec, J.judge_goal(start, pos, m, circle, d_start), idx,
+                               lambda p: J.goal_violation(idx, ctx))
                 idx += 1
                 continue
             ch = exact_choices.get(mask)
@@ -83,9 +82,7 @@ def explore_compact(start, settings, sem, oracle, polys, group, canon, d_start, 
                 ch = choices_mask(mask)
             if all(c is None for cs in ch for c in cs):
                 dead += 1
-                pos = tuple(r[0] for r in unpack(s))
-                rec.add("terminates", 1, lambda: V.deadlock(idx, pos, oracle.d_star(pos),
-                                                            class_of(spec.config(pos)) if circle else None))
+                J.record_state(rec, J.judge_deadlock(), idx, lambda p: J.deadlock_violation(idx, ctx))
                 idx += 1
                 continue
             dpos = None
@@ -101,8 +98,9 @@ def explore_compact(start, settings, sem, oracle, polys, group, canon, d_start, 
                 dpos = dstar_mask(mask)
         for tr in expand(s, codes, mask, ch):
             kind = tr[0]
+            i = tr[1]
             if kind == SELF:
-                loops[idx] = loops.get(idx, 0) | (1 << tr[1])
+                loops[idx] = loops.get(idx, 0) | (1 << i)
                 continue
             nxt = tr[2]
             if tables:
@@ -123,24 +121,25 @@ def explore_compact(start, settings, sem, oracle, polys, group, canon, d_start, 
                 if kind == MOVE and tr[4] >= 0:
                     terminal.add(j)
                     coll += 1
-            push_edge((idx, j, tr[1]))
+            push_edge((idx, j, i))
+            if kind in silent:
+                continue
+            c = codes[i]
             if kind == MOVE:
                 if tr[4] >= 0:
-                    counts["collision_free"] += 1
-                    if "collision_free" not in violations:
-                        violations["collision_free"] = V.collision(idx, unpack(nxt), tr[1], tr[4], tr[3])
-                    continue
-                after = exact_dstar.get(tr[5])
-                if after is None:
-                    after = dstar_mask(tr[5])
-                if dpos - after != 1:
-                    counts["min_sum"] += 1
-                    if "min_sum" not in violations:
-                        violations["min_sum"] = V.min_sum(idx, unpack(nxt), dpos, after, 1)
-            elif kind == LOOK and allowed is not None and tr[3] not in allowed:
-                counts["target_invariance"] += 1
-                if "target_invariance" not in violations:
-                    violations["target_invariance"] = V.off_polygon(idx, unpack(nxt), tr[1], tr[3], allowed, tr[4])
+                    ev = (MOVE, i, X[c], tr[3], TG[c], DR[c], tr[4], 1, NO_D, NO_D)
+                else:
+                    after = exact_dstar.get(tr[5])
+                    if after is None:
+                        after = dstar_mask(tr[5])
+                    ev = (MOVE, i, X[c], tr[3], TG[c], DR[c], -1, 1, dpos, after)
+            elif kind == LOOK:
+                ev = (LOOK, i, X[c], X[c], tr[3], DR[(tr[2] >> SH[i]) & FIELD], -1, 0, NO_D, NO_D)
+            else:
+                ev = (kind, i, X[c], X[c], TG[c], DR[c], -1, 0, NO_D, NO_D)  # a Stop
+            bits = judge_edge(ev, chk)
+            if bits:
+                J.record_edge(rec, bits, idx, j, ev, ctx)
         else:
             idx += 1
             continue
@@ -148,17 +147,13 @@ def explore_compact(start, settings, sem, oracle, polys, group, canon, d_start, 
     state_seq = PackedStates(codec, states)
     edge_seq = FlatEdges(edges)
     self_loops = ActorSets(loops)
-    # Without a min_sum violation the graph is acyclic: every edge then lowers
-    # 3 * D* + sum(2 idle, 1 committed but not moved, 3 moved) (a Look by 1, a
-    # Stop by 1, a Move by at least 3 - 2), and that is invariant under the
-    # reduction; so the cycle search runs only where it can find something.
-    # (A Stop needs delta >= 1 moved ticks for this.)  A deadlock already decides terminates, and a
-    # cycle would come after it in the order violations are reported, so it is not searched for.
-    if (complete and "terminates" not in violations and (counts["min_sum"] or sem.delta < 1)
+    # Without a min_sum violation the graph is acyclic (``judge.may_cycle``), so the cycle search runs only
+    # where it can find something.  A deadlock already decides terminates, and a cycle would come after it
+    # in the order violations are reported, so it is not searched for.
+    if (complete and not rec.seen("terminates") and J.may_cycle(J.bits_of(rec.first), sem.delta)
             and not acyclic(len(states), edges, compiled=False)):
         cyc = find_fair_cycle(state_seq, edges, canon, sem, oracle, compiled=False)
         if cyc is not None:
             rec.flag(cyc)
-    return Exploration(settings, sem, start, polys, group, state_seq, parent, edge_seq, self_loops, violations,
-                       counts, complete, goal, dead, coll, oracle, canon)
-
+    return Exploration(settings, sem, start, polys, group, state_seq, parent, edge_seq, self_loops, rec.first,
+                       rec.counts, complete, goal, dead, coll, oracle, canon)

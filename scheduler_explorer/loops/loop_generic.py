@@ -10,8 +10,7 @@ from __future__ import annotations
 from array import array
 from collections import deque
 
-from model.classes import class_of
-from model.costs import matching_cost
+from scheduler_explorer.domain import judge as J
 from scheduler_explorer.domain import violations as V
 from scheduler_explorer.analysis.fairness import find_fair_cycle
 from scheduler_explorer.domain.goals import is_goal
@@ -23,6 +22,7 @@ from scheduler_explorer.domain.semantics import all_idle, initial_state, positio
 def explore_generic(start, settings, sem, oracle, polys, group, canon, d_start, allowed) -> Exploration:
     spec = sem.spec
     m, circle = spec.ticks, spec.domain == "circle"
+    sync = sem.scheduler != "async"
     c0 = canon.canon(initial_state(start))
     index = {c0: 0}
     states = [c0]
@@ -30,10 +30,11 @@ def explore_generic(start, settings, sem, oracle, polys, group, canon, d_start, 
     edges: list[tuple[int, int, int]] = []
     self_loops: dict[int, set] = {}
     rec = V.Recorder(PROPERTY_NAMES)
+    ctx = J.Context(spec, oracle, start, d_start, allowed, states.__getitem__)
+    chk = J.checks(allowed, m, circle)
     goal = dead = coll = 0
     terminal = set()
-    if len(polys) > 1:
-        rec.flag(V.start_polygons(polys))
+    J.record_start(rec, polys)
 
     complete = True
     queue = deque([0])
@@ -48,12 +49,11 @@ def explore_generic(start, settings, sem, oracle, polys, group, canon, d_start, 
         if all_idle(s):
             if is_goal(spec, pos):
                 goal += 1
-                if circle and matching_cost(start, pos, m) != d_start:
-                    rec.flag(V.off_optimum(idx, pos, matching_cost(start, pos, m), d_start))
+                J.record_state(rec, J.judge_goal(start, pos, m, circle, d_start), idx, lambda p: J.goal_violation(idx, ctx))
                 continue
             if not real:
                 dead += 1
-                rec.flag(V.deadlock(idx, pos, oracle.d_star(pos), class_of(spec.config(pos)) if circle else None))
+                J.record_state(rec, J.judge_deadlock(), idx, lambda p: J.deadlock_violation(idx, ctx))
                 continue
         dpos = oracle.d_star(pos) if any(t.moved_ticks for t in real) else None
         for t in trans:
@@ -77,18 +77,10 @@ def explore_generic(start, settings, sem, oracle, polys, group, canon, d_start, 
                     terminal.add(j)
                     coll += 1
             edges.append((idx, j, t.actors[0]))
-            if t.collision is not None:
-                a, b = t.collision
-                rec.flag(V.collision(idx, nxt, a, b, t.next[a][0] if sem.scheduler == "async" else None))
-                continue
-            if allowed is not None:
-                for (r, tg, poly) in t.commits:
-                    if tg not in allowed:
-                        rec.flag(V.off_polygon(idx, nxt, r, tg, allowed, poly))
-            if t.moved_ticks:
-                after = oracle.d_star(positions_of(t.next))
-                if dpos - after != t.moved_ticks:
-                    rec.flag(V.min_sum(idx, nxt, dpos, after, t.moved_ticks))
+            moved = t.moved_ticks and t.collision is None
+            after = oracle.d_star(positions_of(t.next)) if moved else J.NO_D
+            for bits, ev in J.judge_events(J.transition_events(s, t, dpos if moved else J.NO_D, after, sync), chk):
+                J.record_edge(rec, bits, idx, j, ev, ctx)
     if complete and not rec.seen("terminates"):  # a deadlock decided it already
         flat = array("i", [x for e in edges for x in e])
         cyc = find_fair_cycle(states, flat, canon, sem, oracle)

@@ -22,10 +22,16 @@ import numpy as np
 
 from model.costs import matching_cost
 from model.geometry import Transform
-from scheduler_explorer.loops import kernel as K
+from scheduler_explorer.domain import judge as J
 from scheduler_explorer.domain import violations as V
-_F_COLL, _F_MIN, _F_TERM, _F_INCOMPLETE = 1, 2, 4, 8
-_FLAG_PROPS = ((_F_COLL, "collision_free"), (_F_MIN, "min_sum"), (_F_TERM, "terminates"))
+from scheduler_explorer.loops import kernel_structs as KS
+from scheduler_explorer.loops.kernel_canon import k_canon_pos
+from scheduler_explorer.loops.kernel_hash import grown, k_class_insert, k_class_lookup
+
+# a summary's flags: the bits of the properties the run alone decides (``judge.RUN_BITS``) that some run
+# of the start violates, and whether its exploration stopped at the state bound
+F_INCOMPLETE = 1 << 40
+assert not J.RUN_BITS & F_INCOMPLETE
 
 
 class SummaryTable:
@@ -40,7 +46,7 @@ class SummaryTable:
         self.vals = np.full(1 << 10, -1, np.int64)
         self.T = np.zeros(1 << 9, np.int64)  # targets committed, canonical coordinates
         self.P = np.zeros(1 << 9, np.int64)  # goal positions reached
-        self.F = np.zeros(1 << 9, np.int64)  # _F_* flags
+        self.F = np.zeros(1 << 9, np.int64)  # flags: judge.BIT of the properties violated, F_INCOMPLETE
         self.count = 0
 
     def __len__(self) -> int:
@@ -48,16 +54,20 @@ class SummaryTable:
 
     def add(self, summary: tuple[int, int, int, int]) -> None:
         cm, targets, goals, flags = summary
-        e = K.k_class_lookup(self.keys, self.vals, cm)
+        e = k_class_lookup(self.keys, self.vals, cm)
         if e < 0:
             e = self.count
             if e >= len(self.T):
                 self.T, self.P, self.F = (np.concatenate([a, np.zeros_like(a)]) for a in (self.T, self.P, self.F))
             self.count += 1
             if 2 * self.count > len(self.keys):
-                self.keys, self.vals = K.grown(self.keys, self.vals)
-            K.k_class_insert(self.keys, self.vals, cm, e)
+                self.keys, self.vals = grown(self.keys, self.vals)
+            k_class_insert(self.keys, self.vals, cm, e)
         self.T[e], self.P[e], self.F[e] = targets, goals, flags
+
+    def arrays(self) -> tuple:
+        """The arrays the kernel reads (``kernel_structs.Summaries`` but for the start's D*)."""
+        return self.keys, self.vals, self.T, self.P, self.F
 
     def clear(self) -> None:
         self.keys[:] = 0
@@ -69,8 +79,7 @@ class SummaryTable:
 def empty_arrays():
     """The kernel's summary arguments when no summaries are used (it never reads them then, so one
     set serves every exploration)."""
-    t = SummaryTable()
-    return t.keys, t.vals, t.T, t.P, t.F
+    return SummaryTable().arrays()
 
 
 def _bits(mask: int) -> list[int]:
@@ -78,25 +87,22 @@ def _bits(mask: int) -> list[int]:
 
 
 def apply_leaves(acc, start, m, d_start, allowed, rec, complete) -> bool:
-    """The summarised starts' part of the verdicts; returns whether the exploration is still complete."""
-    flags = int(acc[K.A_FLEAF])
-    for bit, prop in _FLAG_PROPS:
-        if flags & bit:
-            rec.add(prop, 1, lambda: V.summarised(prop))
-    if allowed is not None:
-        bad = [t for t in _bits(int(acc[K.A_TLEAF])) if t not in allowed]
-        if bad:
-            rec.add("target_invariance", 1, lambda: V.summarised_targets(bad, allowed))
-    goal = _bits(int(acc[K.A_PLEAF]))
+    """The summarised starts' part of the verdicts, each decided by the judge; returns whether the exploration
+    is still complete."""
+    flags = int(acc[KS.A_FLEAF])
+    for prop in J.names(flags & J.RUN_BITS):
+        rec.add(prop, 1, lambda prop=prop: V.summarised(prop))
+    chk = J.checks(allowed, m, True)
+    bad = [t for t in _bits(int(acc[KS.A_TLEAF])) if J.judge_edge(J.look_event(-1, J.NO_TICK, t, 0), chk)]
+    if bad:
+        rec.add("target_invariance", 1, lambda: V.summarised_targets(bad, allowed))
+    goal = _bits(int(acc[KS.A_PLEAF]))
     n = len(start)
     for o in range(m // n):
         pos = tuple(t for t in goal if t % (m // n) == o)
-        if len(pos) < n:
-            continue
-        cost = matching_cost(start, pos, m)
-        if cost != d_start:
-            rec.add("reaches_optimum", 1, lambda: V.summarised_optimum(pos, cost, d_start))
-    return complete and not flags & _F_INCOMPLETE
+        if len(pos) == n and J.judge_goal(start, pos, m, True, d_start):
+            rec.add("reaches_optimum", 1, lambda pos=pos: V.summarised_optimum(pos, matching_cost(start, pos, m), d_start))
+    return complete and not flags & F_INCOMPLETE
 
 
 def make_summary(start, m, group, targets: int, goals: int, violations, complete) -> tuple[int, int, int, int]:
@@ -109,8 +115,8 @@ def make_summary(start, m, group, targets: int, goals: int, violations, complete
         targets |= image(targets, g)
         goals |= image(goals, g)
     n = len(start)
-    cm, sg, sh, _ = K.k_canon_pos(np.array(start, np.int64), n, m, True, np.empty(4 * n, np.int64), np.empty(n, np.int64))
+    cm, sg, sh, _ = k_canon_pos(np.array(start, np.int64), n, m, True, np.empty(4 * n, np.int64), np.empty(n, np.int64))
     to_canon = Transform(int(sg), int(sh))
-    flags = sum(bit for bit, prop in _FLAG_PROPS if prop in violations) | (0 if complete else _F_INCOMPLETE)
+    flags = (J.bits_of(violations) & J.RUN_BITS) | (0 if complete else F_INCOMPLETE)
     return int(cm), image(targets, to_canon), image(goals, to_canon), flags
 
