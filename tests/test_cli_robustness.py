@@ -21,23 +21,11 @@ from hypothesis import strategies as st
 
 from model.geometry import all_rings, all_segments
 from verify import check as check_mod
+from cli_run import one_line_exit_2, run  # tests/cli_run.py
 from verify.cli import main
 from verify.ledger import CLAIM_IDS
 
 
-def run(*argv):
-    out, err = io.StringIO(), io.StringIO()
-    rc = main([str(a) for a in argv], out, err)
-    return rc, out.getvalue(), err.getvalue()
-
-
-def one_line_exit_2(rc, out, err, fragment=""):
-    assert rc == 2, (rc, out, err)
-    assert out == "", out
-    lines = err.splitlines()
-    assert len(lines) == 1 and lines[0].startswith("verify"), err
-    assert fragment in lines[0], (fragment, lines[0])
-    return lines[0]
 
 
 class Ran(Exception):

@@ -9,7 +9,6 @@ A user's file is written into a temporary current folder (``here``); an entry po
 
 from __future__ import annotations
 
-import io
 import json
 import pickle
 import sys
@@ -27,7 +26,7 @@ from scheduler_explorer.domain.semantics import Semantics
 from scheduler_explorer.loops.explorer import ExploreSettings, explore_start, explore_with
 from scheduler_explorer.loops.settings import choose_loop, numba_available
 from scheduler_explorer.sweeps.sweep import run_sweep
-from verify.cli import main
+from cli_run import one_line_exit_2, run  # tests/cli_run.py
 
 RULES = '''
 from model.algorithms.frame import CircleView, Decision, SegmentView
@@ -90,19 +89,6 @@ says_yes.grid_independent = "yes"
 '''
 
 
-def run(*argv):
-    out, err = io.StringIO(), io.StringIO()
-    rc = main([str(a) for a in argv], out, err)
-    return rc, out.getvalue(), err.getvalue()
-
-
-def one_line_exit_2(rc, out, err, fragment=""):
-    assert rc == 2, (rc, out, err)
-    assert out == "", out
-    lines = err.splitlines()
-    assert len(lines) == 1 and lines[0].startswith("verify") and "Traceback" not in err, err
-    assert fragment in lines[0], (fragment, lines[0])
-    return lines[0]
 
 
 @pytest.fixture
